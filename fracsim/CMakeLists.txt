@@ -1,0 +1,11 @@
+find_package(CGAL QUIET)
+file(GLOB FRACSIM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+add_library(fracsim_lib ${FRACSIM_SOURCES})
+target_include_directories(fracsim_lib PUBLIC include)
+target_link_libraries(fracsim_lib PUBLIC common CHOLMOD::CHOLMOD Eigen3::Eigen Threads::Threads)
+target_compile_options(fracsim_lib PRIVATE -Wall -Wextra)
+
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
+  add_executable(fracsim main.cpp)
+  target_link_libraries(fracsim PRIVATE fracsim_lib CLI11::CLI11)
+endif()

@@ -1,0 +1,56 @@
+#pragma once
+// `fracsim run`: the whole simulation of a scene, step by named step (genesis ->
+// calibration -> in-situ stress -> cracks -> load steps of equilibrate-and-break), each
+// timed, then the output folder (result.h5, result.xdmf, summary.json).
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "fracsim/calibration.hpp"
+#include "fracsim/scene.hpp"
+
+namespace fracsim {
+
+struct RunOptions {
+  bool quiet = false;
+  std::string cache_dir;  // "" -> common::cache_dir(); "-" disables the packing cache
+};
+
+struct Snapshot {
+  double time = 0;
+  std::vector<double> ux, uy, theta;
+  std::vector<std::int32_t> bond_state;
+};
+
+struct CrackResult {
+  Crack crack;
+  std::vector<CrackCut> cuts;
+  std::vector<double> opening;  // per cut at the end
+};
+
+struct RunResult {
+  Packing packing;
+  Calibration calibration;
+  std::vector<BondState> bond_state;
+  std::vector<double> break_time;
+  std::vector<std::int8_t> break_mode;
+  Eigen::VectorXd u;
+  std::vector<Event> events;
+  std::vector<Snapshot> snapshots;
+  std::vector<CrackResult> cracks;
+  std::array<double, 2> in_situ_stress{0, 0};  // achieved mean wall stress (x, y), compressive
+  std::vector<std::string> effects;
+  nlohmann::json summary;
+  double final_residual = 0;
+};
+
+// Runs the scene in memory (tests use this directly).
+RunResult simulate(const Scene& scene, const RunOptions& opt = {});
+// simulate() and write DIR/result.h5, DIR/result.xdmf, DIR/summary.json atomically.
+RunResult run_to_folder(const Scene& scene, const std::string& out_dir, const RunOptions& opt = {});
+
+void write_outputs(const Scene& scene, const RunResult& r, const std::string& h5_path,
+                   const std::string& xdmf_path, const std::string& h5_name_in_xdmf);
+
+}  // namespace fracsim

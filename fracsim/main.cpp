@@ -1,0 +1,55 @@
+// fracsim: thin main. Parses the command line, calls the library, reports errors
+// (exit 2: invalid input, exit 1: failure while running).
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
+
+#include "common/error.hpp"
+#include "common/log.hpp"
+#include "common/version.hpp"
+#include "fracsim/run.hpp"
+#include "fracsim/scene.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"fracsim: 2D dual-lattice DEM hydraulic fracture simulator"};
+  app.set_version_flag("--version", std::string("fracsim ") + common::version());
+  app.require_subcommand(1);
+  std::string scene_path, out_dir;
+  bool quiet = false;
+  int threads = 1;
+  auto* run = app.add_subcommand("run", "Simulate a scene and write DIR/result.h5, result.xdmf, summary.json");
+  run->add_option("scene", scene_path, "Scene YAML")->required();
+  run->add_option("--out", out_dir, "Output folder")->required();
+  run->add_option("--threads", threads, "Threads (reserved; the solvers are single-threaded)");
+  run->add_flag("--quiet", quiet, "Warnings and errors only");
+  auto* check = app.add_subcommand("check", "Validate a scene without running it");
+  check->add_option("scene", scene_path, "Scene YAML")->required();
+  auto* keys = app.add_subcommand("keys", "Print the scene key reference (markdown)");
+  CLI11_PARSE(app, argc, argv);
+
+  common::setup_logging("fracsim", quiet);
+  try {
+    if (keys->parsed()) {
+      std::cout << fracsim::scene_schema().reference_markdown("fracsim scene keys");
+      return 0;
+    }
+    const fracsim::Scene scene = fracsim::load_scene(scene_path);
+    if (check->parsed()) {
+      std::cout << scene_path << ": valid scene\n";
+      return 0;
+    }
+    spdlog::info("fracsim {} scene {} seed {}", common::version(), scene_path, scene.seed);
+    spdlog::debug("effective configuration:\n{}", scene.effective);
+    fracsim::RunOptions opt;
+    opt.quiet = quiet;
+    fracsim::run_to_folder(scene, out_dir, opt);
+    return 0;
+  } catch (const common::InputError& e) {
+    std::cerr << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "fracsim: error: " << e.what() << "\n";
+    return 1;
+  }
+}

@@ -1,0 +1,293 @@
+// Direct equilibrium (DESIGN 3.2): K u = f with K factored once by CHOLMOD; broken bonds
+// are rank-3 downdates, contacts and walls switching on/off rank-1 updates/downdates of the
+// same factor (cholmod_updown), inside an active-set loop.
+#include <cholmod.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include <Eigen/Sparse>
+#include <spdlog/spdlog.h>
+
+#include "common/error.hpp"
+#include "fracsim/mechanics.hpp"
+
+namespace fracsim {
+namespace {
+
+// One sparse column of an update C (C C^T is added or removed).
+struct Column {
+  std::array<int, 6> row{};
+  std::array<double, 6> val{};
+  int nnz = 0;
+  void add(int r, double v) {
+    if (v == 0.0) return;
+    row[nnz] = r;
+    val[nnz] = v;
+    ++nnz;
+  }
+};
+
+class DirectSolver final : public MechanicsSolver {
+ public:
+  explicit DirectSolver(const DirectOptions& o) : opt_(o) {
+    cholmod_start(&c_);
+    c_.final_ll = false;  // LDL' is what cholmod_updown works on
+    c_.print = 0;
+  }
+  ~DirectSolver() override {
+    if (L_) cholmod_free_factor(&L_, &c_);
+    cholmod_finish(&c_);
+  }
+  std::string name() const override { return "direct"; }
+
+  SolveStats solve(const Model& m, Eigen::VectorXd& u) override {
+    SolveStats st;
+    if (u.size() != m.dofs()) u = Eigen::VectorXd::Zero(m.dofs());
+    const bool fresh = !L_ || model_ != &m || n_ != m.dofs() || beam_E_ != m.params().beam_E ||
+                       shear_ratio_ != m.params().shear_ratio ||
+                       (opt_.refactor_every > 0 && updates_since_factor_ >= opt_.refactor_every);
+    if (fresh) {
+      initial_active_sets(m, u);
+      factorize(m);
+      st.refactored = true;
+    } else {
+      // Bonds broken since the last solve: remove their beam stiffness (rank 3 each).
+      std::vector<Column> down;
+      for (int b = 0; b < m.bonds(); ++b)
+        if (beam_in_[b] && m.state[b] != BondState::kIntact) {
+          append_beam_columns(m, b, down);
+          beam_in_[b] = 0;
+        }
+      st.updates += apply(down, false);
+    }
+    for (int pass = 0;; ++pass) {
+      solve_rhs(m, u);
+      st.iterations = pass + 1;
+      std::vector<Column> up, down;
+      collect_switches(m, u, up, down);
+      if (up.empty() && down.empty()) break;
+      if (pass + 1 >= opt_.max_active_set_passes) {
+        spdlog::warn("direct solver: active set not settled after {} passes", pass + 1);
+        st.converged = false;
+        break;
+      }
+      st.updates += apply(up, true);
+      st.updates += apply(down, false);
+    }
+    st.residual = relative_residual(m, u);
+    return st;
+  }
+
+ private:
+  void initial_active_sets(const Model& m, const Eigen::VectorXd& u) {
+    model_ = &m;
+    n_ = m.dofs();
+    beam_E_ = m.params().beam_E;
+    shear_ratio_ = m.params().shear_ratio;
+    beam_in_.assign(m.bonds(), 0);
+    contact_in_.assign(m.bonds(), 0);
+    for (int b = 0; b < m.bonds(); ++b) {
+      beam_in_[b] = m.state[b] == BondState::kIntact;
+      contact_in_[b] = !beam_in_[b] && m.contacts_enabled && elongation(m, b, u) < 0;
+    }
+    for (int w = 0; w < 4; ++w) {
+      wall_in_[w].assign(m.wall_candidates(w).size(), 0);
+      if (!m.walls.enabled) continue;
+      for (std::size_t k = 0; k < wall_in_[w].size(); ++k)
+        wall_in_[w][k] = m.wall_penetration(w, static_cast<int>(k), u) > 0;
+    }
+  }
+
+  static double elongation(const Model& m, int b, const Eigen::VectorXd& u) {
+    const Bond& bd = m.packing().bonds[b];
+    return m.nx(b) * (u[3 * bd.j] - u[3 * bd.i]) + m.ny(b) * (u[3 * bd.j + 1] - u[3 * bd.i + 1]);
+  }
+
+  void factorize(const Model& m) {
+    using Trip = Eigen::Triplet<double>;
+    std::vector<Trip> t;
+    t.reserve(static_cast<std::size_t>(m.bonds()) * 21 + m.dofs());
+    const auto& bonds = m.packing().bonds;
+    auto add_upper = [&](int r, int c, double v) {
+      if (r <= c) t.emplace_back(r, c, v);
+    };
+    for (int b = 0; b < m.bonds(); ++b) {
+      const Bond& bd = bonds[b];
+      const int idx[6] = {3 * bd.i, 3 * bd.i + 1, 3 * bd.i + 2, 3 * bd.j, 3 * bd.j + 1, 3 * bd.j + 2};
+      if (beam_in_[b]) {
+        const auto k = beam_stiffness(m.nx(b), m.ny(b), m.section(b));
+        for (int r = 0; r < 6; ++r)
+          for (int c = 0; c < 6; ++c) add_upper(idx[r], idx[c], k[r * 6 + c]);
+      } else if (contact_in_[b]) {
+        const double kn = m.section(b).axial_stiffness();
+        const double g[6] = {-m.nx(b), -m.ny(b), 0, m.nx(b), m.ny(b), 0};
+        for (int r = 0; r < 6; ++r)
+          for (int c = 0; c < 6; ++c)
+            if (g[r] != 0 && g[c] != 0) add_upper(idx[r], idx[c], kn * g[r] * g[c]);
+      }
+    }
+    const double kw = m.wall_stiffness();
+    for (int w = 0; w < 4; ++w) {
+      const auto e = Model::wall_normal(w);
+      const int d = e[0] != 0 ? 0 : 1;
+      for (std::size_t k = 0; k < wall_in_[w].size(); ++k)
+        if (wall_in_[w][k]) {
+          const int dof = 3 * m.wall_candidates(w)[k] + d;
+          t.emplace_back(dof, dof, kw);
+        }
+    }
+    for (int d = 0; d < m.dofs(); ++d) t.emplace_back(d, d, m.anchor(d));
+
+    Eigen::SparseMatrix<double, Eigen::ColMajor, int> K(m.dofs(), m.dofs());
+    K.setFromTriplets(t.begin(), t.end());
+    K.makeCompressed();
+    cholmod_sparse* A = cholmod_allocate_sparse(K.rows(), K.cols(), K.nonZeros(), 1, 1, 1,
+                                                CHOLMOD_REAL, &c_);
+    std::copy(K.outerIndexPtr(), K.outerIndexPtr() + K.cols() + 1, static_cast<int*>(A->p));
+    std::copy(K.innerIndexPtr(), K.innerIndexPtr() + K.nonZeros(), static_cast<int*>(A->i));
+    std::copy(K.valuePtr(), K.valuePtr() + K.nonZeros(), static_cast<double*>(A->x));
+    if (L_) cholmod_free_factor(&L_, &c_);
+    L_ = cholmod_analyze(A, &c_);
+    if (!L_) throw common::RunError("CHOLMOD analysis of the stiffness matrix failed");
+    cholmod_factorize(A, L_, &c_);
+    cholmod_free_sparse(&A, &c_);
+    if (c_.status != CHOLMOD_OK || L_->minor < L_->n)
+      throw common::RunError("stiffness matrix is not positive definite (CHOLMOD status " +
+                             std::to_string(c_.status) + ")");
+    // cholmod_updown needs a simplicial LDL' factor.
+    if (L_->is_super || L_->is_ll)
+      cholmod_change_factor(CHOLMOD_REAL, false, false, false, true, L_, &c_);
+    const int* perm = static_cast<const int*>(L_->Perm);
+    pinv_.assign(m.dofs(), 0);
+    for (int k = 0; k < m.dofs(); ++k) pinv_[perm[k]] = k;
+    updates_since_factor_ = 0;
+  }
+
+  void append_beam_columns(const Model& m, int b, std::vector<Column>& cols) const {
+    const Bond& bd = m.packing().bonds[b];
+    const int idx[6] = {3 * bd.i, 3 * bd.i + 1, 3 * bd.i + 2, 3 * bd.j, 3 * bd.j + 1, 3 * bd.j + 2};
+    const auto w = beam_stiffness_factor(m.nx(b), m.ny(b), m.section(b));
+    for (int c = 0; c < 3; ++c) {
+      Column col;
+      for (int r = 0; r < 6; ++r) col.add(idx[r], w[c * 6 + r]);
+      cols.push_back(col);
+    }
+  }
+
+  void append_contact_column(const Model& m, int b, std::vector<Column>& cols) const {
+    const Bond& bd = m.packing().bonds[b];
+    const double s = std::sqrt(m.section(b).axial_stiffness());
+    Column col;
+    col.add(3 * bd.i, -s * m.nx(b));
+    col.add(3 * bd.i + 1, -s * m.ny(b));
+    col.add(3 * bd.j, s * m.nx(b));
+    col.add(3 * bd.j + 1, s * m.ny(b));
+    cols.push_back(col);
+  }
+
+  void append_wall_column(const Model& m, int w, int k, std::vector<Column>& cols) const {
+    const auto e = Model::wall_normal(w);
+    Column col;
+    col.add(3 * m.wall_candidates(w)[k] + (e[0] != 0 ? 0 : 1), std::sqrt(m.wall_stiffness()));
+    cols.push_back(col);
+  }
+
+  void collect_switches(const Model& m, const Eigen::VectorXd& u, std::vector<Column>& up,
+                        std::vector<Column>& down) {
+    if (m.contacts_enabled)
+      for (int b = 0; b < m.bonds(); ++b) {
+        if (m.state[b] == BondState::kIntact) continue;
+        const bool want = elongation(m, b, u) < 0;
+        if (want != static_cast<bool>(contact_in_[b])) {
+          append_contact_column(m, b, want ? up : down);
+          contact_in_[b] = want;
+        }
+      }
+    for (int w = 0; w < 4; ++w)
+      for (std::size_t k = 0; k < wall_in_[w].size(); ++k) {
+        const bool want = m.walls.enabled && m.wall_penetration(w, static_cast<int>(k), u) > 0;
+        if (want != static_cast<bool>(wall_in_[w][k])) {
+          append_wall_column(m, w, static_cast<int>(k), want ? up : down);
+          wall_in_[w][k] = want;
+        }
+      }
+  }
+
+  long apply(const std::vector<Column>& cols, bool update) {
+    if (cols.empty()) return 0;
+    const std::size_t n = static_cast<std::size_t>(n_);
+    std::size_t nnz = 0;
+    for (const auto& c : cols) nnz += c.nnz;
+    cholmod_sparse* C = cholmod_allocate_sparse(n, cols.size(), nnz, 1, 1, 0, CHOLMOD_REAL, &c_);
+    int* cp = static_cast<int*>(C->p);
+    int* ci = static_cast<int*>(C->i);
+    double* cx = static_cast<double*>(C->x);
+    std::size_t pos = 0;
+    for (std::size_t j = 0; j < cols.size(); ++j) {
+      cp[j] = static_cast<int>(pos);
+      std::array<std::pair<int, double>, 6> e;
+      const int q = cols[j].nnz;
+      for (int k = 0; k < q; ++k) e[k] = {pinv_[cols[j].row[k]], cols[j].val[k]};
+      for (int a = 1; a < q; ++a)  // insertion sort of at most 6 entries
+        for (int k = a; k > 0 && e[k].first < e[k - 1].first; --k) std::swap(e[k], e[k - 1]);
+      for (int k = 0; k < q; ++k) {
+        ci[pos] = e[k].first;
+        cx[pos] = e[k].second;
+        ++pos;
+      }
+    }
+    cp[cols.size()] = static_cast<int>(pos);
+    const int ok = cholmod_updown(update, C, L_, &c_);
+    cholmod_free_sparse(&C, &c_);
+    if (!ok || c_.status != CHOLMOD_OK)
+      throw common::RunError("CHOLMOD update of the stiffness factor failed (status " +
+                             std::to_string(c_.status) + ")");
+    updates_since_factor_ += static_cast<long>(cols.size());
+    return static_cast<long>(cols.size());
+  }
+
+  void solve_rhs(const Model& m, Eigen::VectorXd& u) {
+    cholmod_dense* B = cholmod_allocate_dense(n_, 1, n_, CHOLMOD_REAL, &c_);
+    double* bx = static_cast<double*>(B->x);
+    for (int d = 0; d < n_; ++d) bx[d] = m.f_ext[d];
+    if (m.walls.enabled) {
+      const double kw = m.wall_stiffness();
+      for (int w = 0; w < 4; ++w) {
+        const auto e = Model::wall_normal(w);
+        const int d = e[0] != 0 ? 0 : 1;
+        const double sign = e[0] + e[1];
+        for (std::size_t k = 0; k < wall_in_[w].size(); ++k)
+          if (wall_in_[w][k])
+            bx[3 * m.wall_candidates(w)[k] + d] +=
+                kw * sign * (m.walls.displacement[w] - m.wall_gap0(w, static_cast<int>(k)));
+      }
+    }
+    cholmod_dense* X = cholmod_solve(CHOLMOD_A, L_, B, &c_);
+    if (!X) throw common::RunError("CHOLMOD solve failed");
+    const double* xx = static_cast<const double*>(X->x);
+    for (int d = 0; d < n_; ++d) u[d] = xx[d];
+    cholmod_free_dense(&X, &c_);
+    cholmod_free_dense(&B, &c_);
+  }
+
+  DirectOptions opt_;
+  cholmod_common c_;
+  cholmod_factor* L_ = nullptr;
+  const Model* model_ = nullptr;
+  int n_ = 0;
+  double beam_E_ = 0, shear_ratio_ = 0;
+  long updates_since_factor_ = 0;
+  std::vector<int> pinv_;
+  std::vector<char> beam_in_, contact_in_;
+  std::array<std::vector<char>, 4> wall_in_;
+};
+
+}  // namespace
+
+std::unique_ptr<MechanicsSolver> make_direct_solver(const DirectOptions& o) {
+  return std::make_unique<DirectSolver>(o);
+}
+
+}  // namespace fracsim

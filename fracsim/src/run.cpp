@@ -1,0 +1,214 @@
+#include "fracsim/run.hpp"
+
+#include <cmath>
+
+#include <Eigen/Dense>
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include "common/error.hpp"
+#include "common/fs.hpp"
+#include "common/log.hpp"
+#include "common/summary.hpp"
+#include "common/version.hpp"
+
+namespace fracsim {
+namespace {
+
+// Wall displacements that give the in-situ stress (DESIGN 3.2, seed 2.4: d = stress /
+// modulus), refined by the measured wall reactions until within 0.5%.
+std::array<double, 2> apply_in_situ_stress(Model& m, MechanicsSolver& solver,
+                                           Eigen::VectorXd& u, const Calibration& cal,
+                                           double sx, double sy) {
+  const double E = cal.measured.plane_strain_modulus, nu = cal.measured.nu_inplane;
+  const Box b = m.container();
+  // Inverse of the in-plane law, per wall: displacement d = strain x length / 2.
+  Eigen::Matrix2d C;
+  C << 1.0 / E, -nu / E, -nu / E, 1.0 / E;
+  const Eigen::Vector2d target(sx, sy);
+  Eigen::Vector2d strain = C * target;
+  std::array<double, 2> achieved{0, 0};
+  for (int it = 0; it < 12; ++it) {
+    m.walls.displacement = {strain[0] * b.width / 2, strain[0] * b.width / 2,
+                            strain[1] * b.height / 2, strain[1] * b.height / 2};
+    solver.solve(m, u);
+    const auto f = wall_forces(m, u);
+    achieved = {0.5 * (f[kLeft] + f[kRight]) / b.height, 0.5 * (f[kBottom] + f[kTop]) / b.width};
+    const Eigen::Vector2d got(achieved[0], achieved[1]);
+    const double err = (got - target).norm() / target.norm();
+    spdlog::debug("in-situ stress iteration {}: {:.4g} x {:.4g} MPa (error {:.2g})", it,
+                  got[0] / 1e6, got[1] / 1e6, err);
+    if (err < 5e-3) break;
+    strain += C * (target - got);
+  }
+  return achieved;
+}
+
+Snapshot take_snapshot(const Model& m, const Eigen::VectorXd& u, double t) {
+  Snapshot s;
+  s.time = t;
+  const int n = m.particles();
+  s.ux.resize(n);
+  s.uy.resize(n);
+  s.theta.resize(n);
+  for (int i = 0; i < n; ++i) {
+    s.ux[i] = u[3 * i];
+    s.uy[i] = u[3 * i + 1];
+    s.theta[i] = u[3 * i + 2];
+  }
+  s.bond_state.reserve(m.bonds());
+  for (auto st : m.state) s.bond_state.push_back(static_cast<std::int32_t>(st));
+  return s;
+}
+
+}  // namespace
+
+RunResult simulate(const Scene& scene, const RunOptions& opt) {
+  RunResult r;
+  common::PhaseTimer timer;
+  const auto t_start = std::chrono::steady_clock::now();
+  r.effects.push_back("mechanics");
+  {
+    auto sc = timer.scope("genesis");
+    std::string cache;
+    if (scene.packing_cache && opt.cache_dir != "-")
+      cache = opt.cache_dir.empty() ? common::cache_dir() : opt.cache_dir;
+    bool from_cache = false;
+    r.packing = load_or_generate_packing(scene.packing, cache, &from_cache);
+    spdlog::info("packing: {} particles, {} bonds, porosity {:.3f}, coordination {:.2f}{}",
+                 r.packing.size(), r.packing.bonds.size(), r.packing.porosity,
+                 r.packing.coordination, from_cache ? " (from cache)" : "");
+  }
+  {
+    auto sc = timer.scope("calibration");
+    r.calibration = calibrate(r.packing, scene.mech, scene.plane_strain_modulus(),
+                              scene.poisson_ratio, scene.calibrate_poisson,
+                              scene.calibration_strain);
+    if (!r.calibration.poisson_reachable && scene.calibrate_poisson)
+      spdlog::warn("{}", r.calibration.note);
+    else
+      spdlog::info("{}", r.calibration.note);
+  }
+  Model m(r.packing, r.calibration.params);
+  std::unique_ptr<MechanicsSolver> solver;
+  if (scene.solver == "relaxation")
+    solver = make_relaxation_solver(scene.relaxation);
+  else
+    solver = make_direct_solver();
+  spdlog::info("mechanics solver: {}", solver->name());
+  spdlog::info("weak anchor {:.1e} x mean bond stiffness on every dof keeps K definite when "
+               "particles float free", m.params().anchor_factor);
+  Eigen::VectorXd u = Eigen::VectorXd::Zero(m.dofs());
+
+  if (scene.s_hmin > 0 || scene.s_hmax > 0) {
+    auto sc = timer.scope("in_situ_stress");
+    r.effects.push_back("in_situ_stress");
+    r.in_situ_stress =
+        apply_in_situ_stress(m, *solver, u, r.calibration, scene.s_hmin, scene.s_hmax);
+    spdlog::info("in-situ stress: S_hmin {:.4g} MPa (x), S_Hmax {:.4g} MPa (y) from the walls",
+                 r.in_situ_stress[0] / 1e6, r.in_situ_stress[1] / 1e6);
+  }
+  for (const Crack& c : scene.cracks) {
+    CrackResult cr;
+    cr.crack = c;
+    cr.cuts = cut_bonds(r.packing, c);
+    open_crack(m, cr.cuts);
+    spdlog::info("crack at ({:.4g}, {:.4g}) m, 2a = {:.4g} m: {} bonds cut", c.cx, c.cy,
+                 2 * c.half_length, cr.cuts.size());
+    r.cracks.push_back(std::move(cr));
+  }
+  if (!scene.cracks.empty()) r.effects.push_back("cracks");
+  bool pressurized = false;
+  for (const Crack& c : scene.cracks) pressurized |= c.pressure > 0;
+  if (pressurized) r.effects.push_back("crack_pressure");
+
+  {
+    auto sc = timer.scope("mechanics");
+    common::Progress progress("load step", scene.load_steps);
+    for (int step = 1; step <= scene.load_steps; ++step) {
+      const double t = static_cast<double>(step) / scene.load_steps;  // load fraction
+      m.f_ext.setZero();
+      for (const CrackResult& cr : r.cracks)
+        add_crack_pressure(m, cr.crack, cr.cuts, cr.crack.pressure * t);
+      const BreakStats bs = equilibrate_and_break(m, *solver, u, t, scene.breaking, r.events);
+      if (bs.hit_limit)
+        spdlog::warn("load step {}: stopped after {} breaks (mechanics.max_breaks_per_step)",
+                     step, bs.breaks);
+      if (!bs.last.converged)
+        throw common::RunError(fmt::format(
+            "load step {}: mechanics did not converge (relative residual {:.3g})", step,
+            bs.last.residual));
+      r.final_residual = bs.last.residual;
+      if (scene.snapshot_every > 0 && (step % scene.snapshot_every == 0 || step == scene.load_steps))
+        r.snapshots.push_back(take_snapshot(m, u, t));
+      progress.update(step, fmt::format("{} bonds broken", r.events.size()));
+    }
+    progress.finish();
+  }
+  if (m.contacts_enabled) r.effects.push_back("contacts");
+  for (CrackResult& cr : r.cracks) cr.opening = crack_opening(m, cr.crack, cr.cuts, u);
+  r.bond_state = m.state;
+  r.break_time = m.break_time;
+  r.break_mode = m.break_mode;
+  r.u = u;
+  const double total =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+
+  // summary.json (INTERFACES.md)
+  nlohmann::json& j = r.summary;
+  j = common::summary_header(scene.seed, scene.text);
+  j["scene_file"] = scene.file;
+  j["particles"] = r.packing.size();
+  j["bonds"] = r.packing.bonds.size();
+  long broken = 0;
+  for (auto st : m.state) broken += st == BondState::kBroken;
+  j["broken_bonds"] = broken;
+  j["events"] = r.events.size();
+  j["porosity"] = r.packing.porosity;
+  j["coordination"] = r.packing.coordination;
+  j["effects"] = r.effects;
+  nlohmann::json timing = nlohmann::json::object();
+  for (const auto& [name, sec] : timer.all()) timing[name] = sec;
+  timing["flow"] = 0.0;  // no flow lattice in this scene: built and run only when present
+  timing["total"] = total;
+  j["timing_s"] = timing;
+  j["elastic"] = {{"plane_strain_modulus_Pa", r.calibration.measured.plane_strain_modulus},
+                  {"poisson_ratio", r.calibration.measured.poisson_ratio},
+                  {"target_plane_strain_modulus_Pa", r.calibration.target_modulus},
+                  {"target_poisson_ratio", r.calibration.target_poisson},
+                  {"poisson_reachable", r.calibration.poisson_reachable},
+                  {"beam_modulus_Pa", r.calibration.params.beam_E},
+                  {"beam_shear_ratio", r.calibration.params.shear_ratio}};
+  j["solver"] = solver->name();
+  j["final_relative_residual"] = r.final_residual;
+  if (std::find(r.effects.begin(), r.effects.end(), "in_situ_stress") != r.effects.end())
+    j["in_situ_stress_Pa"] = {{"s_hmin", r.in_situ_stress[0]}, {"s_hmax", r.in_situ_stress[1]}};
+  j["wellbores"] = nlohmann::json::array();
+  j["fractures"] = nlohmann::json::array();
+  nlohmann::json cracks = nlohmann::json::array();
+  for (const CrackResult& cr : r.cracks) {
+    double wmax = 0;
+    for (double w : cr.opening) wmax = std::max(wmax, w);
+    cracks.push_back({{"center_m", {cr.crack.cx, cr.crack.cy}},
+                      {"half_length_m", cr.crack.half_length},
+                      {"pressure_Pa", cr.crack.pressure},
+                      {"cut_bonds", cr.cuts.size()},
+                      {"max_opening_m", wmax},
+                      {"sneddon_max_opening_m", 4 * cr.crack.pressure * cr.crack.half_length /
+                                                    r.calibration.measured.plane_strain_modulus}});
+  }
+  j["cracks"] = cracks;
+  return r;
+}
+
+RunResult run_to_folder(const Scene& scene, const std::string& out_dir, const RunOptions& opt) {
+  RunResult r = simulate(scene, opt);
+  common::OutputDir out(out_dir);
+  write_outputs(scene, r, out.path("result.h5"), out.path("result.xdmf"), "result.h5");
+  common::write_json_atomic(out.path("summary.json"), r.summary);
+  out.commit();
+  spdlog::info("wrote {}/result.h5, result.xdmf, summary.json", out_dir);
+  return r;
+}
+
+}  // namespace fracsim

@@ -1,0 +1,233 @@
+#include "fracsim/scene.hpp"
+
+#include <cmath>
+
+#include <fmt/format.h>
+
+namespace fracsim {
+
+using common::dim::kAngle;
+using common::dim::kLength;
+using common::dim::kNone;
+using common::dim::kPressure;
+
+const common::Schema& scene_schema() {
+  static const common::Schema schema = [] {
+    common::Schema s;
+    s.integer("seed", 1, "Random seed: the same scene and seed give the same result, bit for bit.")
+        .min = 0;
+    s.choice("view", {"plan", "side"}, "plan",
+             "Plan view (x = S_hmin, y = S_Hmax, thickness = fracture height) or side view.");
+    s.section("domain", "The rectangular rock sample, walls on all four sides.");
+    auto& w = s.quantity("domain.width", kLength, std::nullopt, "Width along x.");
+    w.required = true;
+    w.min = 0;
+    w.min_exclusive = true;
+    auto& h = s.quantity("domain.height", kLength, std::nullopt, "Height along y.");
+    h.required = true;
+    h.min = 0;
+    h.min_exclusive = true;
+    s.vector("domain.origin", kLength, 2, "[0 m, 0 m]", "Lower-left corner.");
+    auto& t = s.quantity("domain.thickness", kLength, "1 m",
+                         "Out-of-plane thickness (fracture height in plan view).");
+    t.min = 0;
+    t.min_exclusive = true;
+
+    s.section("particles", "Rock genesis (seed 2.2.1).");
+    auto& rmin = s.quantity("particles.r_min", kLength, std::nullopt, "Smallest disc radius.");
+    rmin.required = true;
+    rmin.min = 0;
+    rmin.min_exclusive = true;
+    auto& rmax = s.quantity("particles.r_max", kLength, std::nullopt, "Largest disc radius.");
+    rmax.required = true;
+    rmax.min = 0;
+    rmax.min_exclusive = true;
+    auto& rf = s.number("particles.reduce_factor", 0.625, "Radius factor during placement.");
+    rf.min = 0;
+    rf.min_exclusive = true;
+    rf.max = 1;
+    auto& pt = s.number("particles.porosity_target", 0.18,
+                        "Sets the disc count; 2D random packings jam near 16% porosity.");
+    pt.min = 0.1;
+    pt.max = 0.6;
+    auto& bg = s.number("particles.bond_gap", 0.25,
+                        "Bond when the surface gap < this x (r_i + r_j) (seed 2.2.1.4).");
+    bg.min = 0;
+    bg.max = 1;
+    auto& ot = s.number("particles.overlap_tolerance", 0.01,
+                        "Relax until the largest overlap / mean radius is below this.");
+    ot.min = 1e-6;
+    ot.max = 0.5;
+    s.boolean("particles.cache", true, "Reuse packings with identical parameters (cache dir).");
+
+    s.section("rock", "Elastic and strength properties.");
+    auto& E = s.quantity("rock.youngs_modulus", kPressure, std::nullopt, "Young's modulus E.");
+    E.required = true;
+    E.min = 0;
+    E.min_exclusive = true;
+    auto& nu = s.number("rock.poisson_ratio", 0.25,
+                        "Poisson's ratio; E' = E / (1 - nu^2) is matched exactly.");
+    nu.min = 0;
+    nu.max = 0.5;
+    nu.max_exclusive = true;
+    s.section("rock.critical_strain", "Critical tensile strain of the bonds (Gaussian).");
+    auto& em = s.number("rock.critical_strain.mean", 1e-3, "Mean.");
+    em.min = 0;
+    em.min_exclusive = true;
+    s.number("rock.critical_strain.sd", 1e-4, "Standard deviation.").min = 0;
+    s.section("rock.critical_rotation", "Critical rotation of the bonds (Gaussian).");
+    auto& rm = s.quantity("rock.critical_rotation.mean", kAngle, "0.01 rad", "Mean.");
+    rm.min = 0;
+    rm.min_exclusive = true;
+    s.quantity("rock.critical_rotation.sd", kAngle, "0.001 rad", "Standard deviation.").min = 0;
+
+    s.section("stress", "In-situ stress, compressive positive, applied by wall displacement.");
+    s.quantity("stress.s_hmin", kPressure, "0 MPa", "Minimum horizontal stress, along x.").min =
+        0;
+    s.quantity("stress.s_hmax", kPressure, "0 MPa", "Maximum horizontal stress, along y.").min =
+        0;
+
+    s.section("mechanics", "Equilibrium solver and lattice calibration.");
+    s.choice("mechanics.solver", {"direct", "relaxation"}, "direct",
+             "direct: CHOLMOD factor with rank updates; relaxation: the seed's damped scheme.");
+    s.boolean("mechanics.calibrate_poisson", true,
+              "Tune the beam shear ratio toward the Poisson ratio (where reachable).");
+    auto& sr = s.number("mechanics.shear_ratio", 0.5,
+                        "Beam G/E when not calibrating the Poisson ratio.");
+    sr.min = 1e-3;
+    sr.max = 1e3;
+    auto& cs = s.number("mechanics.calibration_strain", 1e-4, "Strain of the biaxial test.");
+    cs.min = 1e-8;
+    cs.max = 1e-2;
+    auto& wf = s.number("mechanics.wall_stiffness", 10.0, "Wall spring / mean bond stiffness.");
+    wf.min = 1e-3;
+    wf.max = 1e6;
+    auto& bp = s.integer("mechanics.bonds_per_solve", 1,
+                         "Bonds broken per re-solve (the seed breaks one at a time).");
+    bp.min = 1;
+    bp.max = 1000;
+    auto& mb = s.integer("mechanics.max_breaks_per_step", 100000, "Guard against runaway failure.");
+    mb.min = 1;
+    s.section("mechanics.relaxation", "The damped relaxation solver.");
+    auto& rt = s.number("mechanics.relaxation.tolerance", 1e-8, "Relative residual to stop at.");
+    rt.min = 1e-15;
+    rt.max = 1;
+    auto& ms = s.integer("mechanics.relaxation.max_sweeps", 2000000, "Sweep limit.");
+    ms.min = 1;
+    auto& dm = s.number("mechanics.relaxation.damping", 0.0,
+                        "Damping per sweep in (0, 1); 0 selects the adaptive damping.");
+    dm.min = 0;
+    dm.max = 1;
+    dm.max_exclusive = true;
+
+    s.list("cracks", "Pre-existing straight cracks (bonds cut; cohesion 0 = open).");
+    s.vector("cracks[].center", kLength, 2, std::nullopt, "Centre [x, y].").required = true;
+    auto& cl = s.quantity("cracks[].length", kLength, std::nullopt, "Total length 2a.");
+    cl.required = true;
+    cl.min = 0;
+    cl.min_exclusive = true;
+    s.quantity("cracks[].angle", kAngle, "0 deg", "Angle from the x axis.");
+    s.quantity("cracks[].pressure", kPressure, "0 MPa",
+               "Internal pressure on the faces (no flow computed), ramped over load.steps.")
+        .min = 0;
+    auto& co = s.number("cracks[].cohesion", 0.0, "Strength factor of the cut bonds; 0: open.");
+    co.min = 0;
+    co.max = 0;  // only open cracks are modelled so far (natural fractures: later issue)
+
+    s.section("load", "Quasi-static loading.");
+    auto& ls = s.integer("load.steps", 1, "Crack pressure ramp steps (equilibrate + break each).");
+    ls.min = 1;
+    ls.max = 100000;
+    s.section("output", "What result.h5 holds.");
+    auto& se = s.integer("output.snapshot_every", 1, "Snapshot every k load steps (0: none).");
+    se.min = 0;
+    return s;
+  }();
+  return schema;
+}
+
+namespace {
+Scene from_config(const common::Config& c) {
+  Scene s;
+  s.file = c.file();
+  s.text = c.text();
+  s.effective = c.effective_yaml();
+  s.seed = c.integer("seed");
+  s.view = c.string("view");
+  const auto origin = c.vector("domain.origin");
+  s.packing.box = Box{origin[0], origin[1], c.quantity("domain.width"),
+                      c.quantity("domain.height")};
+  s.thickness = c.quantity("domain.thickness");
+  s.packing.r_min = c.quantity("particles.r_min");
+  s.packing.r_max = c.quantity("particles.r_max");
+  if (s.packing.r_min > s.packing.r_max)
+    throw c.error("particles.r_min", fmt::format("r_min = {} m is larger than r_max = {} m; "
+                                                 "expected r_min <= r_max",
+                                                 s.packing.r_min, s.packing.r_max));
+  const double dmax = 2 * s.packing.r_max;
+  if (s.packing.box.width < 4 * dmax || s.packing.box.height < 4 * dmax)
+    throw c.error("domain.width",
+                  fmt::format("domain {} m x {} m is too small for particles of diameter up to "
+                              "{} m; expected at least 4 particle diameters each way",
+                              s.packing.box.width, s.packing.box.height, dmax));
+  s.packing.reduce_factor = c.number("particles.reduce_factor");
+  s.packing.porosity_target = c.number("particles.porosity_target");
+  s.packing.bond_gap_factor = c.number("particles.bond_gap");
+  s.packing.overlap_tolerance = c.number("particles.overlap_tolerance");
+  s.packing_cache = c.boolean("particles.cache");
+  s.packing.eps_c_mean = c.number("rock.critical_strain.mean");
+  s.packing.eps_c_sd = c.number("rock.critical_strain.sd");
+  s.packing.phi_c_mean = c.quantity("rock.critical_rotation.mean");
+  s.packing.phi_c_sd = c.quantity("rock.critical_rotation.sd");
+  s.packing.seed = static_cast<std::uint64_t>(s.seed);
+  s.youngs_modulus = c.quantity("rock.youngs_modulus");
+  s.poisson_ratio = c.number("rock.poisson_ratio");
+  s.s_hmin = c.quantity("stress.s_hmin");
+  s.s_hmax = c.quantity("stress.s_hmax");
+  s.solver = c.string("mechanics.solver");
+  s.calibrate_poisson = c.boolean("mechanics.calibrate_poisson");
+  s.mech.shear_ratio = c.number("mechanics.shear_ratio");
+  s.mech.wall_stiffness_factor = c.number("mechanics.wall_stiffness");
+  s.calibration_strain = c.number("mechanics.calibration_strain");
+  s.breaking.bonds_per_solve = static_cast<int>(c.integer("mechanics.bonds_per_solve"));
+  s.breaking.max_breaks = c.integer("mechanics.max_breaks_per_step");
+  s.relaxation.tolerance = c.number("mechanics.relaxation.tolerance");
+  s.relaxation.max_sweeps = c.integer("mechanics.relaxation.max_sweeps");
+  s.relaxation.damping = c.number("mechanics.relaxation.damping");
+  const Box& b = s.packing.box;
+  for (std::size_t k = 0; k < c.list_size("cracks"); ++k) {
+    const std::string pre = fmt::format("cracks[{}].", k);
+    Crack cr;
+    const auto ctr = c.vector(pre + "center");
+    cr.cx = ctr[0];
+    cr.cy = ctr[1];
+    cr.half_length = 0.5 * c.quantity(pre + "length");
+    cr.angle = c.quantity(pre + "angle");
+    cr.pressure = c.quantity(pre + "pressure");
+    cr.cohesion = c.number(pre + "cohesion");
+    for (double sgn : {-1.0, 1.0}) {
+      const double ex = cr.cx + sgn * cr.half_length * cr.tx();
+      const double ey = cr.cy + sgn * cr.half_length * cr.ty();
+      if (ex <= b.x0 || ex >= b.x1() || ey <= b.y0 || ey >= b.y1())
+        throw c.error(pre + "center",
+                      fmt::format("crack end ({:.4g} m, {:.4g} m) lies outside the domain "
+                                  "[{:.4g}, {:.4g}] x [{:.4g}, {:.4g}] m; expected the whole "
+                                  "crack inside",
+                                  ex, ey, b.x0, b.x1(), b.y0, b.y1()));
+    }
+    s.cracks.push_back(cr);
+  }
+  s.load_steps = static_cast<int>(c.integer("load.steps"));
+  s.snapshot_every = static_cast<int>(c.integer("output.snapshot_every"));
+  return s;
+}
+}  // namespace
+
+Scene load_scene(const std::string& path) {
+  return from_config(common::Config::load_file(path, scene_schema()));
+}
+Scene parse_scene(const std::string& text, const std::string& name) {
+  return from_config(common::Config::load_string(text, name, scene_schema()));
+}
+
+}  // namespace fracsim
