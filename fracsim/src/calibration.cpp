@@ -10,10 +10,13 @@
 namespace fracsim {
 
 BiaxialResult biaxial_test(const Packing& p, const MechParams& params, double strain,
-                           double interior_fraction) {
+                           double interior_fraction, int axis) {
   Model m(p, params);
   const Box b = m.container();
-  m.walls.displacement = {strain * b.width / 2, strain * b.width / 2, 0.0, 0.0};
+  if (axis == 0)
+    m.walls.displacement = {strain * b.width / 2, strain * b.width / 2, 0.0, 0.0};
+  else
+    m.walls.displacement = {0.0, 0.0, strain * b.height / 2, strain * b.height / 2};
   Eigen::VectorXd u;
   auto solver = make_direct_solver();
   const SolveStats st = solver->solve(m, u);
@@ -81,12 +84,26 @@ Calibration calibrate(const Packing& p, MechParams base, double target_modulus,
         base.shear_ratio = max_shear_ratio;
         at = hi;
       } else {
-        for (int it = 0; it < 14; ++it) {
-          const double mid = 0.5 * (a + bnd);
+        // Illinois (regula falsi) on log(ratio): nu' varies smoothly, few tests needed.
+        double fa = lo.nu_inplane - want, fb = hi.nu_inplane - want;
+        int side = 0;
+        for (int it = 0; it < 20; ++it) {
+          const double mid = (a * fb - bnd * fa) / (fb - fa);
           at = run(std::exp(mid));
           base.shear_ratio = std::exp(mid);
-          if (std::abs(at.nu_inplane - want) < 0.002 * want) break;
-          (at.nu_inplane > want ? a : bnd) = mid;
+          const double fm = at.nu_inplane - want;
+          if (std::abs(fm) < 0.002 * want) break;
+          if ((fm > 0) == (fa > 0)) {
+            a = mid;
+            fa = fm;
+            if (side == -1) fb /= 2;
+            side = -1;
+          } else {
+            bnd = mid;
+            fb = fm;
+            if (side == 1) fa /= 2;
+            side = 1;
+          }
         }
       }
     }

@@ -66,7 +66,10 @@ class DirectSolver final : public MechanicsSolver {
       solve_rhs(m, u);
       st.iterations = pass + 1;
       std::vector<Column> up, down;
-      collect_switches(m, u, up, down);
+      // Penalty contacts can cycle (one switching on pushes another off). After
+      // kFreezeAfter passes, contacts may only switch on, which ends the loop; a contact
+      // then may carry a small tension, which the residual reports.
+      collect_switches(m, u, up, down, pass < kFreezeAfter);
       if (up.empty() && down.empty()) break;
       if (pass + 1 >= opt_.max_active_set_passes) {
         spdlog::warn("direct solver: active set not settled after {} passes", pass + 1);
@@ -194,13 +197,15 @@ class DirectSolver final : public MechanicsSolver {
     cols.push_back(col);
   }
 
+  static constexpr int kFreezeAfter = 20;
+
   void collect_switches(const Model& m, const Eigen::VectorXd& u, std::vector<Column>& up,
-                        std::vector<Column>& down) {
+                        std::vector<Column>& down, bool allow_off) {
     if (m.contacts_enabled)
       for (int b = 0; b < m.bonds(); ++b) {
         if (m.state[b] == BondState::kIntact) continue;
         const bool want = elongation(m, b, u) < 0;
-        if (want != static_cast<bool>(contact_in_[b])) {
+        if (want != static_cast<bool>(contact_in_[b]) && (want || allow_off)) {
           append_contact_column(m, b, want ? up : down);
           contact_in_[b] = want;
         }
@@ -208,7 +213,7 @@ class DirectSolver final : public MechanicsSolver {
     for (int w = 0; w < 4; ++w)
       for (std::size_t k = 0; k < wall_in_[w].size(); ++k) {
         const bool want = m.walls.enabled && m.wall_penetration(w, static_cast<int>(k), u) > 0;
-        if (want != static_cast<bool>(wall_in_[w][k])) {
+        if (want != static_cast<bool>(wall_in_[w][k]) && (want || allow_off)) {
           append_wall_column(m, w, static_cast<int>(k), want ? up : down);
           wall_in_[w][k] = want;
         }

@@ -68,9 +68,9 @@ RunResult simulate(const Scene& scene, const RunOptions& opt) {
   common::PhaseTimer timer;
   const auto t_start = std::chrono::steady_clock::now();
   r.effects.push_back("mechanics");
+  std::string cache;
   {
     auto sc = timer.scope("genesis");
-    std::string cache;
     if (scene.packing_cache && opt.cache_dir != "-")
       cache = opt.cache_dir.empty() ? common::cache_dir() : opt.cache_dir;
     bool from_cache = false;
@@ -81,9 +81,38 @@ RunResult simulate(const Scene& scene, const RunOptions& opt) {
   }
   {
     auto sc = timer.scope("calibration");
-    r.calibration = calibrate(r.packing, scene.mech, scene.plane_strain_modulus(),
-                              scene.poisson_ratio, scene.calibrate_poisson,
-                              scene.calibration_strain);
+    MechParams mech = scene.mech;
+    const double dmean = scene.packing.r_min + scene.packing.r_max;
+    const double sample_side = 80 * dmean;
+    bool match_here = scene.calibrate_poisson;
+    if (scene.calibrate_poisson &&
+        (scene.packing.box.width > sample_side || scene.packing.box.height > sample_side)) {
+      // The Poisson ratio search takes several biaxial tests: run it on an 80-diameter
+      // sample of the same rock, then scale E' on the full packing in one test.
+      PackingParams sp = scene.packing;
+      sp.box = Box{0, 0, std::min(sample_side, scene.packing.box.width),
+                   std::min(sample_side, scene.packing.box.height)};
+      const Packing sample = load_or_generate_packing(sp, cache);
+      const Calibration c0 = calibrate(sample, mech, scene.plane_strain_modulus(),
+                                       scene.poisson_ratio, true, scene.calibration_strain);
+      mech.shear_ratio = c0.params.shear_ratio;
+      match_here = false;
+      r.calibration = calibrate(r.packing, mech, scene.plane_strain_modulus(),
+                                scene.poisson_ratio, false, scene.calibration_strain);
+      r.calibration.poisson_reachable = c0.poisson_reachable;
+      r.calibration.tests += c0.tests;
+      r.calibration.note = c0.note;
+      r.calibration.note = fmt::format(
+          "calibrated E' = {:.4g} Pa (beam E = {:.4g} Pa, shear ratio G/E = {:.3g} from a "
+          "{:.3g} m sample); lattice Poisson ratio (plane strain) {:.3f}, target {:.3f}{}",
+          r.calibration.measured.plane_strain_modulus, r.calibration.params.beam_E,
+          mech.shear_ratio, sample_side, r.calibration.measured.poisson_ratio,
+          scene.poisson_ratio,
+          c0.poisson_reachable ? "" : c0.note.substr(c0.note.find(" is out of reach")));
+    }
+    if (match_here || !scene.calibrate_poisson)
+      r.calibration = calibrate(r.packing, mech, scene.plane_strain_modulus(),
+                                scene.poisson_ratio, match_here, scene.calibration_strain);
     if (!r.calibration.poisson_reachable && scene.calibrate_poisson)
       spdlog::warn("{}", r.calibration.note);
     else

@@ -21,8 +21,10 @@ struct BiaxialResult {
 // Left and right walls pushed in by `strain` x width / 2 each, top and bottom held: mean
 // stress from the wall reactions, strain from an affine fit to the displacements of the
 // particles in the central `interior_fraction` of the box (away from wall layers).
+// axis 1 swaps the roles: bottom and top walls pushed, left and right held (an independent
+// check of a calibration done along x).
 BiaxialResult biaxial_test(const Packing& p, const MechParams& params, double strain = 1e-4,
-                           double interior_fraction = 0.6);
+                           double interior_fraction = 0.6, int axis = 0);
 
 struct Calibration {
   MechParams params;               // calibrated beam modulus and shear ratio

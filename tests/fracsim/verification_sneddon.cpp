@@ -1,0 +1,49 @@
+// Sneddon crack: opening of a pressurised straight crack against the exact plane-strain
+// solution, with E' measured on the packing (issue 2).
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "fracsim/run.hpp"
+#include "support/tolerances.hpp"
+
+using namespace fracsim;
+
+namespace {
+struct Fit {
+  double max_ratio, l2;
+};
+Fit compare(const RunResult& r) {
+  const CrackResult& cr = r.cracks.at(0);
+  const double Ep = r.calibration.measured.plane_strain_modulus;
+  const double a = cr.crack.half_length, p = cr.crack.pressure;
+  double num = 0, den = 0, wmax = 0;
+  for (std::size_t k = 0; k < cr.cuts.size(); ++k) {
+    const double s = cr.cuts[k].s;
+    const double exact = 4 * p / Ep * std::sqrt(std::max(0.0, a * a - s * s));
+    num += (cr.opening[k] - exact) * (cr.opening[k] - exact);
+    den += exact * exact;
+    wmax = std::max(wmax, cr.opening[k]);
+  }
+  return {wmax / (4 * p * a / Ep), std::sqrt(num / den)};
+}
+}  // namespace
+
+TEST(Sneddon, OpeningMatchesExactSolution) {
+  const Scene s = load_scene(FRACPIPE_SOURCE_DIR "/cases/verification/sneddon.yaml");
+  const double d_mean = s.packing.r_min + s.packing.r_max;
+  ASSERT_GE(s.cracks.at(0).half_length, 20 * d_mean);
+  RunOptions opt;
+  opt.cache_dir = "-";
+  const RunResult r = simulate(s, opt);
+  ASSERT_GT(r.cracks[0].cuts.size(), 30u);
+  const Fit f = compare(r);
+  RecordProperty("max_opening_ratio", std::to_string(f.max_ratio));
+  RecordProperty("profile_l2", std::to_string(f.l2));
+  std::printf("Sneddon: %zu particles, %zu cut bonds, w_max / (4 p a / E') = %.4f, L2 = %.4f\n",
+              r.packing.size(), r.cracks[0].cuts.size(), f.max_ratio, f.l2);
+  EXPECT_NEAR(f.max_ratio, 1.0, fracpipe::tol::kSneddonMax);
+  EXPECT_LT(f.l2, fracpipe::tol::kSneddonProfile);
+  EXPECT_LT(r.final_residual, 1e-10);
+  EXPECT_EQ(r.events.size(), 0u);  // unbreakable bonds: pure elasticity
+}
