@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <complex>
 
 namespace fracsim {
 
@@ -72,6 +73,39 @@ std::vector<double> crack_opening(const Model& m, const Crack& c,
     w.push_back(nx * (u[3 * cut.plus] - u[3 * cut.minus]) +
                 ny * (u[3 * cut.plus + 1] - u[3 * cut.minus + 1]));
   return w;
+}
+
+std::array<double, 2> sneddon_displacement(const Crack& c, double plane_strain_modulus,
+                                           double nu, double x, double y) {
+  using cd = std::complex<double>;
+  // Crack frame: origin at the centre, x' along the crack.
+  const double dx = x - c.cx, dy = y - c.cy;
+  const double xl = dx * c.tx() + dy * c.ty(), yl = -dx * c.ty() + dy * c.tx();
+  const double E = plane_strain_modulus * (1 - nu * nu), mu = E / (2 * (1 + nu));
+  const double kappa = 3 - 4 * nu, a = c.half_length, p = c.pressure;
+  const cd z(xl, yl);
+  // sqrt(z - a) sqrt(z + a): branch cut on [-a, a], ~z at infinity.
+  const cd root = std::sqrt(z - a) * std::sqrt(z + a);
+  const cd Z = p * (z / root - 1.0);
+  const cd Zbar = p * (root - z);  // integral of Z
+  const double ux = ((kappa - 1) / 2 * Zbar.real() - yl * Z.imag()) / (2 * mu);
+  const double uy = ((kappa + 1) / 2 * Zbar.imag() - yl * Z.real()) / (2 * mu);
+  return {ux * c.tx() - uy * c.ty(), ux * c.ty() + uy * c.tx()};
+}
+
+void prescribe_sneddon_far_field(Model& m, const Crack& c, double plane_strain_modulus,
+                                 double nu) {
+  m.walls.enabled = false;
+  const Packing& p = m.packing();
+  std::vector<char> done(m.particles(), 0);
+  for (int w = 0; w < 4; ++w)
+    for (int i : m.wall_candidates(w)) {
+      if (done[i]) continue;
+      done[i] = 1;
+      const auto u = sneddon_displacement(c, plane_strain_modulus, nu, p.x[i], p.y[i]);
+      m.tethers.push_back({3 * i, u[0], 100 * m.mean_kn()});
+      m.tethers.push_back({3 * i + 1, u[1], 100 * m.mean_kn()});
+    }
 }
 
 }  // namespace fracsim

@@ -46,7 +46,7 @@ class DirectSolver final : public MechanicsSolver {
     SolveStats st;
     if (u.size() != m.dofs()) u = Eigen::VectorXd::Zero(m.dofs());
     const bool fresh = !L_ || model_ != &m || n_ != m.dofs() || beam_E_ != m.params().beam_E ||
-                       shear_ratio_ != m.params().shear_ratio ||
+                       shear_ratio_ != m.params().shear_ratio || tethers_ != m.tethers.size() ||
                        (opt_.refactor_every > 0 && updates_since_factor_ >= opt_.refactor_every);
     if (fresh) {
       initial_active_sets(m, u);
@@ -89,6 +89,7 @@ class DirectSolver final : public MechanicsSolver {
     n_ = m.dofs();
     beam_E_ = m.params().beam_E;
     shear_ratio_ = m.params().shear_ratio;
+    tethers_ = m.tethers.size();
     beam_in_.assign(m.bonds(), 0);
     contact_in_.assign(m.bonds(), 0);
     for (int b = 0; b < m.bonds(); ++b) {
@@ -142,6 +143,7 @@ class DirectSolver final : public MechanicsSolver {
         }
     }
     for (int d = 0; d < m.dofs(); ++d) t.emplace_back(d, d, m.anchor(d));
+    for (const Tether& th : m.tethers) t.emplace_back(th.dof, th.dof, th.stiffness);
 
     Eigen::SparseMatrix<double, Eigen::ColMajor, int> K(m.dofs(), m.dofs());
     K.setFromTriplets(t.begin(), t.end());
@@ -257,6 +259,7 @@ class DirectSolver final : public MechanicsSolver {
     cholmod_dense* B = cholmod_allocate_dense(n_, 1, n_, CHOLMOD_REAL, &c_);
     double* bx = static_cast<double*>(B->x);
     for (int d = 0; d < n_; ++d) bx[d] = m.f_ext[d];
+    for (const Tether& th : m.tethers) bx[th.dof] += th.stiffness * th.target;
     if (m.walls.enabled) {
       const double kw = m.wall_stiffness();
       for (int w = 0; w < 4; ++w) {
@@ -283,6 +286,7 @@ class DirectSolver final : public MechanicsSolver {
   const Model* model_ = nullptr;
   int n_ = 0;
   double beam_E_ = 0, shear_ratio_ = 0;
+  std::size_t tethers_ = 0;
   long updates_since_factor_ = 0;
   std::vector<int> pinv_;
   std::vector<char> beam_in_, contact_in_;

@@ -62,8 +62,11 @@ void Model::set_shear_ratio(double ratio) {
 void Model::set_container(const Box& box) {
   box_ = box;
   const Packing& p = *packing_;
-  double rmax = 0;
-  for (double r : p.r) rmax = std::max(rmax, r);
+  double rmax = 0, rmin = 1e300;
+  for (double r : p.r) {
+    rmax = std::max(rmax, r);
+    rmin = std::min(rmin, r);
+  }
   for (int w = 0; w < 4; ++w) {
     wall_cand_[w].clear();
     wall_gap0_[w].clear();
@@ -74,10 +77,13 @@ void Model::set_container(const Box& box) {
     for (int w = 0; w < 4; ++w)
       if (gaps[w] < rmax) {
         wall_cand_[w].push_back(i);
-        // A particle left slightly overlapping the wall by genesis starts force-free
-        // (seed 2.4.1.3: after relaxation the wall forces are zero).
+        // The walls stand for the confining rock, cast against the first particle layer:
+        // a disc whose gap to the wall is below r_min has no room for another disc
+        // behind it, so it touches the wall force-free at the start (seed 2.4.1.3: after
+        // relaxation the wall forces are zero). Without this, random gaps let the walls
+        // load only a handful of discs and the applied strain mostly closes gaps.
         // Displacements are small against r_max, so no other particle can reach a wall.
-        wall_gap0_[w].push_back(std::max(gaps[w], 0.0));
+        wall_gap0_[w].push_back(gaps[w] < rmin ? 0.0 : gaps[w]);
       }
   }
 }
@@ -144,6 +150,11 @@ Eigen::VectorXd residual(const Model& m, const Eigen::VectorXd& u, double* load_
     }
   }
   for (int d = 0; d < m.dofs(); ++d) r[d] += wall[d] - m.anchor(d) * u[d];
+  for (const Tether& t : m.tethers) {
+    const double f = t.stiffness * (t.target - u[t.dof]);
+    r[t.dof] += f;
+    wall[t.dof] += f;  // counts as an applied load for the relative residual
+  }
   if (load_norm) *load_norm = m.f_ext.norm() + wall.norm();
   return r;
 }

@@ -83,6 +83,7 @@ class RelaxationSolver final : public MechanicsSolver {
           for (int c = 0; c < 6; ++c) s[idx[r]] += kn * std::abs(g[r] * g[c]);
       }
     }
+    for (const Tether& t : m.tethers) s[t.dof] += t.stiffness;
     if (m.walls.enabled)
       for (int w = 0; w < 4; ++w) {
         const auto e = Model::wall_normal(w);

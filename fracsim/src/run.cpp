@@ -147,6 +147,14 @@ RunResult simulate(const Scene& scene, const RunOptions& opt) {
     r.cracks.push_back(std::move(cr));
   }
   if (!scene.cracks.empty()) r.effects.push_back("cracks");
+  if (scene.boundary == "sneddon_far_field") {
+    // Load ramping scales the far field too: set it for the full pressure, scale below.
+    prescribe_sneddon_far_field(m, scene.cracks.at(0), r.calibration.measured.plane_strain_modulus,
+                                r.calibration.measured.poisson_ratio);
+    r.effects.push_back("exact_far_field");
+    spdlog::info("boundary: {} edge dofs held at the exact Sneddon far field", m.tethers.size());
+  }
+  const std::vector<Tether> full_tethers = m.tethers;
   bool pressurized = false;
   for (const Crack& c : scene.cracks) pressurized |= c.pressure > 0;
   if (pressurized) r.effects.push_back("crack_pressure");
@@ -157,6 +165,8 @@ RunResult simulate(const Scene& scene, const RunOptions& opt) {
     for (int step = 1; step <= scene.load_steps; ++step) {
       const double t = static_cast<double>(step) / scene.load_steps;  // load fraction
       m.f_ext.setZero();
+      for (std::size_t k = 0; k < m.tethers.size(); ++k)
+        m.tethers[k].target = full_tethers[k].target * t;
       for (const CrackResult& cr : r.cracks)
         add_crack_pressure(m, cr.crack, cr.cuts, cr.crack.pressure * t);
       const BreakStats bs = equilibrate_and_break(m, *solver, u, t, scene.breaking, r.events);

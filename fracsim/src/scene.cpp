@@ -28,6 +28,10 @@ const common::Schema& scene_schema() {
     h.min = 0;
     h.min_exclusive = true;
     s.vector("domain.origin", kLength, 2, "[0 m, 0 m]", "Lower-left corner.");
+    s.choice("domain.boundary", {"walls", "sneddon_far_field"}, "walls",
+             "walls: four frictionless walls (in-situ stress by their displacement); "
+             "sneddon_far_field: edge particles held at the exact infinite-medium "
+             "displacement of the single pressurised crack (verification).");
     auto& t = s.quantity("domain.thickness", kLength, "1 m",
                          "Out-of-plane thickness (fracture height in plan view).");
     t.min = 0;
@@ -216,6 +220,17 @@ Scene from_config(const common::Config& c) {
                                   ex, ey, b.x0, b.x1(), b.y0, b.y1()));
     }
     s.cracks.push_back(cr);
+  }
+  s.boundary = c.string("domain.boundary");
+  if (s.boundary == "sneddon_far_field") {
+    if (s.cracks.size() != 1)
+      throw c.error("domain.boundary",
+                    fmt::format("sneddon_far_field needs exactly one crack, the scene has {}",
+                                s.cracks.size()));
+    if (s.s_hmin > 0 || s.s_hmax > 0)
+      throw c.error("domain.boundary",
+                    "sneddon_far_field cannot be combined with in-situ stress (walls apply it); "
+                    "expected stress.s_hmin = stress.s_hmax = 0");
   }
   s.load_steps = static_cast<int>(c.integer("load.steps"));
   s.snapshot_every = static_cast<int>(c.integer("output.snapshot_every"));

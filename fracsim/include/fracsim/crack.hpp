@@ -2,6 +2,7 @@
 // Pre-existing straight cracks given in the scene (DESIGN 3.6 with cohesion 0): the bonds
 // they cut start broken; an internal pressure pushes the crack faces apart without any
 // flow computed (the Sneddon scene).
+#include <array>
 #include <vector>
 
 #include "fracsim/mechanics.hpp"
@@ -41,5 +42,18 @@ void add_crack_pressure(Model& m, const Crack& c, const std::vector<CrackCut>& c
 // Opening of each cut (relative normal displacement of the plus and minus particles).
 std::vector<double> crack_opening(const Model& m, const Crack& c,
                                   const std::vector<CrackCut>& cuts, const Eigen::VectorXd& u);
+
+// Exact displacement of a pressurised straight crack in an infinite plane-strain medium
+// (Westergaard function Z = p (z / sqrt(z^2 - a^2) - 1)), at point (x, y), for modulus E'
+// and plane-strain Poisson ratio nu. Used to prescribe the far field in the Sneddon
+// verification so the finite sample behaves like the infinite medium.
+std::array<double, 2> sneddon_displacement(const Crack& c, double plane_strain_modulus,
+                                           double nu, double x, double y);
+
+// Holds every particle within r_max of the container edge at the exact Sneddon
+// displacement of crack `c` (stiff bilateral springs, 100 x mean bond stiffness), instead
+// of walls.
+void prescribe_sneddon_far_field(Model& m, const Crack& c, double plane_strain_modulus,
+                                 double nu);
 
 }  // namespace fracsim

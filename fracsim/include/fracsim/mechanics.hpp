@@ -37,6 +37,14 @@ struct Walls {
 
 enum Wall { kLeft = 0, kRight = 1, kBottom = 2, kTop = 3 };
 
+// A stiff bilateral spring holding one dof at a prescribed displacement (Dirichlet
+// condition by penalty), e.g. the exact far field of a verification problem.
+struct Tether {
+  int dof = 0;
+  double target = 0;
+  double stiffness = 0;
+};
+
 class Model {
  public:
   Model(const Packing& packing, const MechParams& params);
@@ -68,6 +76,7 @@ class Model {
   // Broken pairs push back when closer than their stress-free length; off until the first
   // bond is broken, so an intact rock does no contact search (DESIGN 3.7).
   bool contacts_enabled = false;
+  std::vector<Tether> tethers;  // set before the first solve
 
   // The container the walls sit on (default: the packing's bounding box). Recomputes the
   // wall contact candidates.
