@@ -1,6 +1,7 @@
 #include "fracsim/run.hpp"
 
 #include <cmath>
+#include <filesystem>
 
 #include <Eigen/Dense>
 #include <fmt/format.h>
@@ -44,6 +45,92 @@ std::array<double, 2> apply_in_situ_stress(Model& m, MechanicsSolver& solver,
   return achieved;
 }
 
+// Calibration of the scene's packing (DESIGN 3.2), cached beside the packing: the key is
+// the packing's key plus every input of the calibration.
+Calibration calibrate_scene(const Scene& scene, const Packing& packing, const std::string& cache,
+                            bool* from_cache) {
+  *from_cache = false;
+  const MechParams& b = scene.mech;
+  const std::string key = common::sha256_hex(fmt::format(
+      "calibration-v1 {} {:.17g} {:.17g} {} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g}",
+      packing_cache_key(scene.packing), scene.plane_strain_modulus(), scene.poisson_ratio,
+      scene.calibrate_poisson, scene.calibration_strain, b.shear_ratio, b.width_factor,
+      b.wall_stiffness_factor, b.anchor_factor));
+  const std::string file = cache.empty() ? "" : cache + "/calibration-" + key + ".json";
+  if (!file.empty() && std::filesystem::exists(file)) {
+    try {
+      const auto j = nlohmann::json::parse(common::read_file(file));
+      Calibration c;
+      c.params = b;
+      c.params.beam_E = j.at("beam_E");
+      c.params.shear_ratio = j.at("shear_ratio");
+      c.measured.plane_strain_modulus = j.at("plane_strain_modulus");
+      c.measured.nu_inplane = j.at("nu_inplane");
+      c.measured.poisson_ratio = j.at("poisson_ratio");
+      c.target_modulus = j.at("target_modulus");
+      c.target_poisson = j.at("target_poisson");
+      c.poisson_reachable = j.at("poisson_reachable");
+      c.tests = j.at("tests");
+      c.note = j.at("note");
+      *from_cache = true;
+      return c;
+    } catch (const std::exception& e) {
+      spdlog::warn("ignoring unreadable calibration cache {}: {}", file, e.what());
+    }
+  }
+  Calibration c;
+    MechParams mech = scene.mech;
+    const double dmean = scene.packing.r_min + scene.packing.r_max;
+    const double sample_side = 80 * dmean;
+    bool match_here = scene.calibrate_poisson;
+    if (scene.calibrate_poisson &&
+        (scene.packing.box.width > sample_side || scene.packing.box.height > sample_side)) {
+      // The Poisson ratio search takes several biaxial tests: run it on an 80-diameter
+      // sample of the same rock, then scale E' on the full packing in one test.
+      PackingParams sp = scene.packing;
+      sp.box = Box{0, 0, std::min(sample_side, scene.packing.box.width),
+                   std::min(sample_side, scene.packing.box.height)};
+      const Packing sample = load_or_generate_packing(sp, cache);
+      const Calibration c0 = calibrate(sample, mech, scene.plane_strain_modulus(),
+                                       scene.poisson_ratio, true, scene.calibration_strain);
+      mech.shear_ratio = c0.params.shear_ratio;
+      match_here = false;
+      c = calibrate(packing, mech, scene.plane_strain_modulus(),
+                                scene.poisson_ratio, false, scene.calibration_strain);
+      c.poisson_reachable = c0.poisson_reachable;
+      c.tests += c0.tests;
+      c.note = c0.note;
+      c.note = fmt::format(
+          "calibrated E' = {:.4g} Pa (beam E = {:.4g} Pa, shear ratio G/E = {:.3g} from a "
+          "{:.3g} m sample); lattice Poisson ratio (plane strain) {:.3f}, target {:.3f}{}",
+          c.measured.plane_strain_modulus, c.params.beam_E,
+          mech.shear_ratio, sample_side, c.measured.poisson_ratio,
+          scene.poisson_ratio,
+          c0.poisson_reachable ? "" : c0.note.substr(c0.note.find(" is out of reach")));
+    }
+    if (match_here || !scene.calibrate_poisson)
+      c = calibrate(packing, mech, scene.plane_strain_modulus(),
+                                scene.poisson_ratio, match_here, scene.calibration_strain);
+  if (!file.empty()) {
+    nlohmann::json j = {{"beam_E", c.params.beam_E},
+                        {"shear_ratio", c.params.shear_ratio},
+                        {"plane_strain_modulus", c.measured.plane_strain_modulus},
+                        {"nu_inplane", c.measured.nu_inplane},
+                        {"poisson_ratio", c.measured.poisson_ratio},
+                        {"target_modulus", c.target_modulus},
+                        {"target_poisson", c.target_poisson},
+                        {"poisson_reachable", c.poisson_reachable},
+                        {"tests", c.tests},
+                        {"note", c.note}};
+    try {
+      common::write_json_atomic(file, j);
+    } catch (const std::exception& e) {
+      spdlog::warn("could not cache the calibration: {}", e.what());
+    }
+  }
+  return c;
+}
+
 Snapshot take_snapshot(const Model& m, const Eigen::VectorXd& u, double t) {
   Snapshot s;
   s.time = t;
@@ -81,42 +168,13 @@ RunResult simulate(const Scene& scene, const RunOptions& opt) {
   }
   {
     auto sc = timer.scope("calibration");
-    MechParams mech = scene.mech;
-    const double dmean = scene.packing.r_min + scene.packing.r_max;
-    const double sample_side = 80 * dmean;
-    bool match_here = scene.calibrate_poisson;
-    if (scene.calibrate_poisson &&
-        (scene.packing.box.width > sample_side || scene.packing.box.height > sample_side)) {
-      // The Poisson ratio search takes several biaxial tests: run it on an 80-diameter
-      // sample of the same rock, then scale E' on the full packing in one test.
-      PackingParams sp = scene.packing;
-      sp.box = Box{0, 0, std::min(sample_side, scene.packing.box.width),
-                   std::min(sample_side, scene.packing.box.height)};
-      const Packing sample = load_or_generate_packing(sp, cache);
-      const Calibration c0 = calibrate(sample, mech, scene.plane_strain_modulus(),
-                                       scene.poisson_ratio, true, scene.calibration_strain);
-      mech.shear_ratio = c0.params.shear_ratio;
-      match_here = false;
-      r.calibration = calibrate(r.packing, mech, scene.plane_strain_modulus(),
-                                scene.poisson_ratio, false, scene.calibration_strain);
-      r.calibration.poisson_reachable = c0.poisson_reachable;
-      r.calibration.tests += c0.tests;
-      r.calibration.note = c0.note;
-      r.calibration.note = fmt::format(
-          "calibrated E' = {:.4g} Pa (beam E = {:.4g} Pa, shear ratio G/E = {:.3g} from a "
-          "{:.3g} m sample); lattice Poisson ratio (plane strain) {:.3f}, target {:.3f}{}",
-          r.calibration.measured.plane_strain_modulus, r.calibration.params.beam_E,
-          mech.shear_ratio, sample_side, r.calibration.measured.poisson_ratio,
-          scene.poisson_ratio,
-          c0.poisson_reachable ? "" : c0.note.substr(c0.note.find(" is out of reach")));
-    }
-    if (match_here || !scene.calibrate_poisson)
-      r.calibration = calibrate(r.packing, mech, scene.plane_strain_modulus(),
-                                scene.poisson_ratio, match_here, scene.calibration_strain);
+    bool from_cache = false;
+    r.calibration = calibrate_scene(scene, r.packing, cache, &from_cache);
+    const std::string note = r.calibration.note + (from_cache ? " (from cache)" : "");
     if (!r.calibration.poisson_reachable && scene.calibrate_poisson)
-      spdlog::warn("{}", r.calibration.note);
+      spdlog::warn("{}", note);
     else
-      spdlog::info("{}", r.calibration.note);
+      spdlog::info("{}", note);
   }
   Model m(r.packing, r.calibration.params);
   std::unique_ptr<MechanicsSolver> solver;
