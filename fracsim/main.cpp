@@ -2,8 +2,8 @@
 // (exit 2: invalid input, exit 1: failure while running).
 #include <iostream>
 
-#include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
+#include <CLI/CLI.hpp>
 
 #include "common/error.hpp"
 #include "common/log.hpp"
@@ -18,7 +18,8 @@ int main(int argc, char** argv) {
   std::string scene_path, out_dir;
   bool quiet = false;
   int threads = 1;
-  auto* run = app.add_subcommand("run", "Simulate a scene and write DIR/result.h5, result.xdmf, summary.json");
+  auto* run = app.add_subcommand(
+      "run", "Simulate a scene and write DIR/result.h5, result.xdmf, summary.json");
   run->add_option("scene", scene_path, "Scene YAML")->required();
   run->add_option("--out", out_dir, "Output folder")->required();
   run->add_option("--threads", threads, "Threads (reserved; the solvers are single-threaded)");

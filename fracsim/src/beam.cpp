@@ -75,8 +75,7 @@ std::array<double, 18> beam_stiffness_factor(double nx, double ny, const BeamSec
   return w;
 }
 
-FailureIndex failure_index(const BeamDeformation& d, double length0, double eps_c,
-                           double phi_c) {
+FailureIndex failure_index(const BeamDeformation& d, double length0, double eps_c, double phi_c) {
   FailureIndex f;
   // seed eq. 2.52, tension only: every bond is compressed by the in-situ stress and
   // counting compression would break the whole rock (DESIGN 3.3).

@@ -2,8 +2,8 @@
 
 #include <cmath>
 
-#include <Eigen/Dense>
 #include <fmt/format.h>
+#include <Eigen/Dense>
 
 #include "common/error.hpp"
 
@@ -55,9 +55,9 @@ BiaxialResult biaxial_test(const Packing& p, const MechParams& params, double st
   return r;
 }
 
-Calibration calibrate(const Packing& p, MechParams base, double target_modulus,
-                      double target_nu, bool match_poisson, double strain,
-                      double min_shear_ratio, double max_shear_ratio) {
+Calibration calibrate(const Packing& p, MechParams base, double target_modulus, double target_nu,
+                      bool match_poisson, double strain, double min_shear_ratio,
+                      double max_shear_ratio) {
   Calibration c;
   c.target_modulus = target_modulus;
   c.target_poisson = target_nu;
@@ -71,7 +71,7 @@ Calibration calibrate(const Packing& p, MechParams base, double target_modulus,
   BiaxialResult at = run(base.shear_ratio);
   if (match_poisson) {
     const double want = target_nu / (1.0 - target_nu);  // in-plane ratio the lattice needs
-    BiaxialResult lo = run(min_shear_ratio);             // softest shear: largest nu'
+    BiaxialResult lo = run(min_shear_ratio);            // softest shear: largest nu'
     if (lo.nu_inplane < want) {
       c.poisson_reachable = false;
       base.shear_ratio = min_shear_ratio;

@@ -6,8 +6,12 @@
 
 namespace fracsim {
 
-double Crack::tx() const { return std::cos(angle); }
-double Crack::ty() const { return std::sin(angle); }
+double Crack::tx() const {
+  return std::cos(angle);
+}
+double Crack::ty() const {
+  return std::sin(angle);
+}
 
 std::vector<CrackCut> cut_bonds(const Packing& p, const Crack& c) {
   const double tx = c.tx(), ty = c.ty(), nx = -ty, ny = tx;
@@ -63,8 +67,8 @@ void add_crack_pressure(Model& m, const Crack& c, const std::vector<CrackCut>& c
   }
 }
 
-std::vector<double> crack_opening(const Model& m, const Crack& c,
-                                  const std::vector<CrackCut>& cuts, const Eigen::VectorXd& u) {
+std::vector<double> crack_opening(const Model& m, const Crack& c, const std::vector<CrackCut>& cuts,
+                                  const Eigen::VectorXd& u) {
   (void)m;
   const double nx = -c.ty(), ny = c.tx();
   std::vector<double> w;
@@ -75,8 +79,8 @@ std::vector<double> crack_opening(const Model& m, const Crack& c,
   return w;
 }
 
-std::array<double, 2> sneddon_displacement(const Crack& c, double plane_strain_modulus,
-                                           double nu, double x, double y) {
+std::array<double, 2> sneddon_displacement(const Crack& c, double plane_strain_modulus, double nu,
+                                           double x, double y) {
   using cd = std::complex<double>;
   // Crack frame: origin at the centre, x' along the crack.
   const double dx = x - c.cx, dy = y - c.cy;
@@ -93,8 +97,7 @@ std::array<double, 2> sneddon_displacement(const Crack& c, double plane_strain_m
   return {ux * c.tx() - uy * c.ty(), ux * c.ty() + uy * c.tx()};
 }
 
-void prescribe_sneddon_far_field(Model& m, const Crack& c, double plane_strain_modulus,
-                                 double nu) {
+void prescribe_sneddon_far_field(Model& m, const Crack& c, double plane_strain_modulus, double nu) {
   m.walls.enabled = false;
   const Packing& p = m.packing();
   std::vector<char> done(m.particles(), 0);

@@ -7,8 +7,8 @@
 #include <cmath>
 #include <stdexcept>
 
-#include <Eigen/Sparse>
 #include <spdlog/spdlog.h>
+#include <Eigen/Sparse>
 
 #include "common/error.hpp"
 #include "fracsim/mechanics.hpp"
@@ -119,7 +119,8 @@ class DirectSolver final : public MechanicsSolver {
     };
     for (int b = 0; b < m.bonds(); ++b) {
       const Bond& bd = bonds[b];
-      const int idx[6] = {3 * bd.i, 3 * bd.i + 1, 3 * bd.i + 2, 3 * bd.j, 3 * bd.j + 1, 3 * bd.j + 2};
+      const int idx[6] = {3 * bd.i, 3 * bd.i + 1, 3 * bd.i + 2,
+                          3 * bd.j, 3 * bd.j + 1, 3 * bd.j + 2};
       if (beam_in_[b]) {
         const auto k = beam_stiffness(m.nx(b), m.ny(b), m.section(b));
         for (int r = 0; r < 6; ++r)
@@ -148,8 +149,8 @@ class DirectSolver final : public MechanicsSolver {
     Eigen::SparseMatrix<double, Eigen::ColMajor, int> K(m.dofs(), m.dofs());
     K.setFromTriplets(t.begin(), t.end());
     K.makeCompressed();
-    cholmod_sparse* A = cholmod_allocate_sparse(K.rows(), K.cols(), K.nonZeros(), 1, 1, 1,
-                                                CHOLMOD_REAL, &c_);
+    cholmod_sparse* A =
+        cholmod_allocate_sparse(K.rows(), K.cols(), K.nonZeros(), 1, 1, 1, CHOLMOD_REAL, &c_);
     std::copy(K.outerIndexPtr(), K.outerIndexPtr() + K.cols() + 1, static_cast<int*>(A->p));
     std::copy(K.innerIndexPtr(), K.innerIndexPtr() + K.nonZeros(), static_cast<int*>(A->i));
     std::copy(K.valuePtr(), K.valuePtr() + K.nonZeros(), static_cast<double*>(A->x));

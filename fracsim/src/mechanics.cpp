@@ -103,10 +103,14 @@ Dofs6 Model::bond_dofs(int b, const Eigen::VectorXd& u) const {
 
 std::array<double, 2> Model::wall_normal(int w) {
   switch (w) {
-    case kLeft: return {1, 0};
-    case kRight: return {-1, 0};
-    case kBottom: return {0, 1};
-    default: return {0, -1};
+    case kLeft:
+      return {1, 0};
+    case kRight:
+      return {-1, 0};
+    case kBottom:
+      return {0, 1};
+    default:
+      return {0, -1};
   }
 }
 
@@ -180,15 +184,15 @@ std::vector<double> failure_indices(const Model& m, const Eigen::VectorXd& u) {
   const auto& bonds = m.packing().bonds;
   for (int b = 0; b < m.bonds(); ++b) {
     if (m.state[b] != BondState::kIntact) continue;
-    const BeamDeformation d = beam_deformation(m.nx(b), m.ny(b), m.section(b).length,
-                                               m.bond_dofs(b, u));
+    const BeamDeformation d =
+        beam_deformation(m.nx(b), m.ny(b), m.section(b).length, m.bond_dofs(b, u));
     tau[b] = failure_index(d, bonds[b].length0, bonds[b].eps_c, bonds[b].phi_c).tau;
   }
   return tau;
 }
 
-BreakStats equilibrate_and_break(Model& m, MechanicsSolver& solver, Eigen::VectorXd& u,
-                                 double time, const BreakOptions& o, std::vector<Event>& events) {
+BreakStats equilibrate_and_break(Model& m, MechanicsSolver& solver, Eigen::VectorXd& u, double time,
+                                 const BreakOptions& o, std::vector<Event>& events) {
   BreakStats st;
   const auto& p = m.packing();
   for (;;) {
@@ -200,9 +204,8 @@ BreakStats equilibrate_and_break(Model& m, MechanicsSolver& solver, Eigen::Vecto
     const int k = std::min<int>(std::max(1, o.bonds_per_solve), static_cast<int>(order.size()));
     if (k == 0) break;
     // Largest first; ties broken by index so the order is deterministic.
-    std::partial_sort(order.begin(), order.begin() + k, order.end(), [&](int a, int b) {
-      return tau[a] > tau[b] || (tau[a] == tau[b] && a < b);
-    });
+    std::partial_sort(order.begin(), order.begin() + k, order.end(),
+                      [&](int a, int b) { return tau[a] > tau[b] || (tau[a] == tau[b] && a < b); });
     st.max_tau = tau[order[0]];
     if (st.max_tau <= 1.0) break;
     if (st.breaks >= o.max_breaks) {

@@ -17,8 +17,7 @@ std::string xdmf_index(const RunResult& r, const std::string& h5, std::size_t nf
   std::string s;
   s += "<?xml version=\"1.0\" ?>\n<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n";
   s += "<Xdmf Version=\"2.0\">\n <Domain>\n";
-  auto item = [&](const std::string& path, std::size_t rows, int cols, const char* type,
-                  int prec) {
+  auto item = [&](const std::string& path, std::size_t rows, int cols, const char* type, int prec) {
     const std::string dims = cols > 1 ? fmt::format("{} {}", rows, cols) : fmt::format("{}", rows);
     return fmt::format(
         "<DataItem Dimensions=\"{}\" NumberType=\"{}\" Precision=\"{}\" Format=\"HDF\">{}:{}"
@@ -127,7 +126,8 @@ void write_outputs(const Scene& scene, const RunResult& r, const std::string& h5
     const double wi = p.r[bd.i] / (p.r[bd.i] + p.r[bd.j]);
     const double cx = p.x[bd.i] + wi * dx, cy = p.y[bd.i] + wi * dy;
     const double half = 0.5 * (p.r[bd.i] + p.r[bd.j]) / std::sqrt(3.0);
-    const double open = nx * (r.u[3 * bd.j] - r.u[3 * bd.i]) + ny * (r.u[3 * bd.j + 1] - r.u[3 * bd.i + 1]);
+    const double open =
+        nx * (r.u[3 * bd.j] - r.u[3 * bd.i]) + ny * (r.u[3 * bd.j + 1] - r.u[3 * bd.i + 1]);
     const std::int32_t k = static_cast<std::int32_t>(x0.size());
     x0.push_back(cx + half * ny);
     y0.push_back(cy - half * nx);

@@ -71,7 +71,8 @@ class RelaxationSolver final : public MechanicsSolver {
     const auto& bonds = m.packing().bonds;
     for (int b = 0; b < m.bonds(); ++b) {
       const Bond& bd = bonds[b];
-      const int idx[6] = {3 * bd.i, 3 * bd.i + 1, 3 * bd.i + 2, 3 * bd.j, 3 * bd.j + 1, 3 * bd.j + 2};
+      const int idx[6] = {3 * bd.i, 3 * bd.i + 1, 3 * bd.i + 2,
+                          3 * bd.j, 3 * bd.j + 1, 3 * bd.j + 2};
       if (m.state[b] == BondState::kIntact) {
         const auto k = beam_stiffness(m.nx(b), m.ny(b), m.section(b));
         for (int r = 0; r < 6; ++r)

@@ -3,9 +3,9 @@
 #include <cmath>
 #include <filesystem>
 
-#include <Eigen/Dense>
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
+#include <Eigen/Dense>
 
 #include "common/error.hpp"
 #include "common/fs.hpp"
@@ -18,9 +18,8 @@ namespace {
 
 // Wall displacements that give the in-situ stress (DESIGN 3.2, seed 2.4: d = stress /
 // modulus), refined by the measured wall reactions until within 0.5%.
-std::array<double, 2> apply_in_situ_stress(Model& m, MechanicsSolver& solver,
-                                           Eigen::VectorXd& u, const Calibration& cal,
-                                           double sx, double sy) {
+std::array<double, 2> apply_in_situ_stress(Model& m, MechanicsSolver& solver, Eigen::VectorXd& u,
+                                           const Calibration& cal, double sx, double sy) {
   const double E = cal.measured.plane_strain_modulus, nu = cal.measured.nu_inplane;
   const Box b = m.container();
   // Inverse of the in-plane law, per wall: displacement d = strain x length / 2.
@@ -51,11 +50,11 @@ Calibration calibrate_scene(const Scene& scene, const Packing& packing, const st
                             bool* from_cache) {
   *from_cache = false;
   const MechParams& b = scene.mech;
-  const std::string key = common::sha256_hex(fmt::format(
-      "calibration-v1 {} {:.17g} {:.17g} {} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g}",
-      packing_cache_key(scene.packing), scene.plane_strain_modulus(), scene.poisson_ratio,
-      scene.calibrate_poisson, scene.calibration_strain, b.shear_ratio, b.width_factor,
-      b.wall_stiffness_factor, b.anchor_factor));
+  const std::string key = common::sha256_hex(
+      fmt::format("calibration-v1 {} {:.17g} {:.17g} {} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g}",
+                  packing_cache_key(scene.packing), scene.plane_strain_modulus(),
+                  scene.poisson_ratio, scene.calibrate_poisson, scene.calibration_strain,
+                  b.shear_ratio, b.width_factor, b.wall_stiffness_factor, b.anchor_factor));
   const std::string file = cache.empty() ? "" : cache + "/calibration-" + key + ".json";
   if (!file.empty() && std::filesystem::exists(file)) {
     try {
@@ -79,38 +78,37 @@ Calibration calibrate_scene(const Scene& scene, const Packing& packing, const st
     }
   }
   Calibration c;
-    MechParams mech = scene.mech;
-    const double dmean = scene.packing.r_min + scene.packing.r_max;
-    const double sample_side = 80 * dmean;
-    bool match_here = scene.calibrate_poisson;
-    if (scene.calibrate_poisson &&
-        (scene.packing.box.width > sample_side || scene.packing.box.height > sample_side)) {
-      // The Poisson ratio search takes several biaxial tests: run it on an 80-diameter
-      // sample of the same rock, then scale E' on the full packing in one test.
-      PackingParams sp = scene.packing;
-      sp.box = Box{0, 0, std::min(sample_side, scene.packing.box.width),
-                   std::min(sample_side, scene.packing.box.height)};
-      const Packing sample = load_or_generate_packing(sp, cache);
-      const Calibration c0 = calibrate(sample, mech, scene.plane_strain_modulus(),
-                                       scene.poisson_ratio, true, scene.calibration_strain);
-      mech.shear_ratio = c0.params.shear_ratio;
-      match_here = false;
-      c = calibrate(packing, mech, scene.plane_strain_modulus(),
-                                scene.poisson_ratio, false, scene.calibration_strain);
-      c.poisson_reachable = c0.poisson_reachable;
-      c.tests += c0.tests;
-      c.note = c0.note;
-      c.note = fmt::format(
-          "calibrated E' = {:.4g} Pa (beam E = {:.4g} Pa, shear ratio G/E = {:.3g} from a "
-          "{:.3g} m sample); lattice Poisson ratio (plane strain) {:.3f}, target {:.3f}{}",
-          c.measured.plane_strain_modulus, c.params.beam_E,
-          mech.shear_ratio, sample_side, c.measured.poisson_ratio,
-          scene.poisson_ratio,
-          c0.poisson_reachable ? "" : c0.note.substr(c0.note.find(" is out of reach")));
-    }
-    if (match_here || !scene.calibrate_poisson)
-      c = calibrate(packing, mech, scene.plane_strain_modulus(),
-                                scene.poisson_ratio, match_here, scene.calibration_strain);
+  MechParams mech = scene.mech;
+  const double dmean = scene.packing.r_min + scene.packing.r_max;
+  const double sample_side = 80 * dmean;
+  bool match_here = scene.calibrate_poisson;
+  if (scene.calibrate_poisson &&
+      (scene.packing.box.width > sample_side || scene.packing.box.height > sample_side)) {
+    // The Poisson ratio search takes several biaxial tests: run it on an 80-diameter
+    // sample of the same rock, then scale E' on the full packing in one test.
+    PackingParams sp = scene.packing;
+    sp.box = Box{0, 0, std::min(sample_side, scene.packing.box.width),
+                 std::min(sample_side, scene.packing.box.height)};
+    const Packing sample = load_or_generate_packing(sp, cache);
+    const Calibration c0 = calibrate(sample, mech, scene.plane_strain_modulus(),
+                                     scene.poisson_ratio, true, scene.calibration_strain);
+    mech.shear_ratio = c0.params.shear_ratio;
+    match_here = false;
+    c = calibrate(packing, mech, scene.plane_strain_modulus(), scene.poisson_ratio, false,
+                  scene.calibration_strain);
+    c.poisson_reachable = c0.poisson_reachable;
+    c.tests += c0.tests;
+    c.note = c0.note;
+    c.note = fmt::format(
+        "calibrated E' = {:.4g} Pa (beam E = {:.4g} Pa, shear ratio G/E = {:.3g} from a "
+        "{:.3g} m sample); lattice Poisson ratio (plane strain) {:.3f}, target {:.3f}{}",
+        c.measured.plane_strain_modulus, c.params.beam_E, mech.shear_ratio, sample_side,
+        c.measured.poisson_ratio, scene.poisson_ratio,
+        c0.poisson_reachable ? "" : c0.note.substr(c0.note.find(" is out of reach")));
+  }
+  if (match_here || !scene.calibrate_poisson)
+    c = calibrate(packing, mech, scene.plane_strain_modulus(), scene.poisson_ratio, match_here,
+                  scene.calibration_strain);
   if (!file.empty()) {
     nlohmann::json j = {{"beam_E", c.params.beam_E},
                         {"shear_ratio", c.params.shear_ratio},
@@ -183,8 +181,10 @@ RunResult simulate(const Scene& scene, const RunOptions& opt) {
   else
     solver = make_direct_solver();
   spdlog::info("mechanics solver: {}", solver->name());
-  spdlog::info("weak anchor {:.1e} x mean bond stiffness on every dof keeps K definite when "
-               "particles float free", m.params().anchor_factor);
+  spdlog::info(
+      "weak anchor {:.1e} x mean bond stiffness on every dof keeps K definite when "
+      "particles float free",
+      m.params().anchor_factor);
   Eigen::VectorXd u = Eigen::VectorXd::Zero(m.dofs());
 
   if (scene.s_hmin > 0 || scene.s_hmax > 0) {
@@ -229,14 +229,15 @@ RunResult simulate(const Scene& scene, const RunOptions& opt) {
         add_crack_pressure(m, cr.crack, cr.cuts, cr.crack.pressure * t);
       const BreakStats bs = equilibrate_and_break(m, *solver, u, t, scene.breaking, r.events);
       if (bs.hit_limit)
-        spdlog::warn("load step {}: stopped after {} breaks (mechanics.max_breaks_per_step)",
-                     step, bs.breaks);
+        spdlog::warn("load step {}: stopped after {} breaks (mechanics.max_breaks_per_step)", step,
+                     bs.breaks);
       if (!bs.last.converged)
-        throw common::RunError(fmt::format(
-            "load step {}: mechanics did not converge (relative residual {:.3g})", step,
-            bs.last.residual));
+        throw common::RunError(
+            fmt::format("load step {}: mechanics did not converge (relative residual {:.3g})", step,
+                        bs.last.residual));
       r.final_residual = bs.last.residual;
-      if (scene.snapshot_every > 0 && (step % scene.snapshot_every == 0 || step == scene.load_steps))
+      if (scene.snapshot_every > 0 &&
+          (step % scene.snapshot_every == 0 || step == scene.load_steps))
         r.snapshots.push_back(take_snapshot(m, u, t));
       progress.update(step, fmt::format("{} bonds broken", r.events.size()));
     }

@@ -86,18 +86,16 @@ const common::Schema& scene_schema() {
     s.quantity("rock.critical_rotation.sd", kAngle, "0.001 rad", "Standard deviation.").min = 0;
 
     s.section("stress", "In-situ stress, compressive positive, applied by wall displacement.");
-    s.quantity("stress.s_hmin", kPressure, "0 MPa", "Minimum horizontal stress, along x.").min =
-        0;
-    s.quantity("stress.s_hmax", kPressure, "0 MPa", "Maximum horizontal stress, along y.").min =
-        0;
+    s.quantity("stress.s_hmin", kPressure, "0 MPa", "Minimum horizontal stress, along x.").min = 0;
+    s.quantity("stress.s_hmax", kPressure, "0 MPa", "Maximum horizontal stress, along y.").min = 0;
 
     s.section("mechanics", "Equilibrium solver and lattice calibration.");
     s.choice("mechanics.solver", {"direct", "relaxation"}, "direct",
              "direct: CHOLMOD factor with rank updates; relaxation: the seed's damped scheme.");
     s.boolean("mechanics.calibrate_poisson", true,
               "Tune the beam shear ratio toward the Poisson ratio (where reachable).");
-    auto& sr = s.number("mechanics.shear_ratio", 0.5,
-                        "Beam G/E when not calibrating the Poisson ratio.");
+    auto& sr =
+        s.number("mechanics.shear_ratio", 0.5, "Beam G/E when not calibrating the Poisson ratio.");
     sr.min = 1e-3;
     sr.max = 1e3;
     auto& cs = s.number("mechanics.calibration_strain", 1e-4, "Strain of the biaxial test.");
@@ -159,8 +157,8 @@ Scene from_config(const common::Config& c) {
   s.seed = c.integer("seed");
   s.view = c.string("view");
   const auto origin = c.vector("domain.origin");
-  s.packing.box = Box{origin[0], origin[1], c.quantity("domain.width"),
-                      c.quantity("domain.height")};
+  s.packing.box =
+      Box{origin[0], origin[1], c.quantity("domain.width"), c.quantity("domain.height")};
   s.thickness = c.quantity("domain.thickness");
   s.packing.r_min = c.quantity("particles.r_min");
   s.packing.r_max = c.quantity("particles.r_max");

@@ -104,8 +104,8 @@ TEST(FailureIndex, TensionOnlyStrainTermAndRotationTerm) {
   d.phi_i = 1e-3;
   d.phi_j = -3e-3;
   FailureIndex f = failure_index(d, 0.2, 1e-3, 1e-2);
-  EXPECT_NEAR(f.strain_term, 4.0, kRoundOff);      // (2e-3 / 1e-3)^2
-  EXPECT_NEAR(f.rotation_term, 0.3, kRoundOff);    // max(|phi|) / phi_c = 3e-3 / 1e-2
+  EXPECT_NEAR(f.strain_term, 4.0, kRoundOff);    // (2e-3 / 1e-3)^2
+  EXPECT_NEAR(f.rotation_term, 0.3, kRoundOff);  // max(|phi|) / phi_c = 3e-3 / 1e-2
   EXPECT_NEAR(f.tau, 4.3, kRoundOff);
   EXPECT_TRUE(f.tensile());
   d.elongation = -5e-3 * 0.2;  // compression does not count (DESIGN 3.3)
@@ -118,7 +118,7 @@ TEST(FailureIndex, TensionOnlyStrainTermAndRotationTerm) {
 TEST(ContactKernel, PushesOnlyWhenCloserThanRestLength) {
   // Pair along +y, stiffness 2e8; j moves toward i by 1e-6: force 200 N pushing apart.
   const Dofs6 f = contact_forces(0, 1, 2e8, {0, 0, 0, 0, -1e-6, 0});
-  EXPECT_NEAR(f[1], 200.0, 200 * kRoundOff);   // K u on i: +200 (beam pushes i down: -f)
+  EXPECT_NEAR(f[1], 200.0, 200 * kRoundOff);  // K u on i: +200 (beam pushes i down: -f)
   EXPECT_NEAR(f[4], -200.0, 200 * kRoundOff);
   EXPECT_EQ(f[2], 0.0);
   const Dofs6 g = contact_forces(0, 1, 2e8, {0, 0, 0, 0, 1e-6, 0});

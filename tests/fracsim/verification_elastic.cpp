@@ -30,10 +30,11 @@ TEST_P(Calibration3Seeds, IndependentTestMeasuresTargetModulus) {
   const Packing p = generate_packing(params(GetParam(), 60));
   const Calibration c = calibrate(p, MechParams{}, kTargetEp, kNu, true);
   const BiaxialResult y = biaxial_test(p, c.params, 1e-4, 0.6, /*axis=*/1);
-  std::printf("seed %d: %zu particles, x-test E' %.4g, y-test E' %.4g (target %.4g), "
-              "nu %.3f / %.3f, shear ratio %.3g, %d tests\n",
-              GetParam(), p.size(), c.measured.plane_strain_modulus, y.plane_strain_modulus,
-              kTargetEp, c.measured.poisson_ratio, y.poisson_ratio, c.params.shear_ratio, c.tests);
+  std::printf(
+      "seed %d: %zu particles, x-test E' %.4g, y-test E' %.4g (target %.4g), "
+      "nu %.3f / %.3f, shear ratio %.3g, %d tests\n",
+      GetParam(), p.size(), c.measured.plane_strain_modulus, y.plane_strain_modulus, kTargetEp,
+      c.measured.poisson_ratio, y.poisson_ratio, c.params.shear_ratio, c.tests);
   EXPECT_NEAR(c.measured.plane_strain_modulus / kTargetEp, 1.0, 1e-9);  // exact by linearity
   EXPECT_NEAR(y.plane_strain_modulus / kTargetEp, 1.0, fracpipe::tol::kModulus);
   EXPECT_LT(y.residual, 1e-10);
@@ -82,8 +83,8 @@ TEST(PatchTest, UniformWallStrainGivesUniformInteriorMeanStress) {
   }
   for (int w = 0; w < nw * nw; ++w) {
     const double mean = 0.5 * (sxx[w] + syy[w]);
-    std::printf("window %d: mean stress %.4g Pa (walls %.4g Pa), ratio %.4f\n", w, mean,
-                mean_wall, mean / mean_wall);
+    std::printf("window %d: mean stress %.4g Pa (walls %.4g Pa), ratio %.4f\n", w, mean, mean_wall,
+                mean / mean_wall);
     EXPECT_NEAR(mean / mean_wall, 1.0, fracpipe::tol::kPatch) << "window " << w;
   }
 }

@@ -51,9 +51,10 @@ TEST_P(Sneddon, OpeningMatchesExactSolution) {
   const Fit f = compare(r);
   RecordProperty("max_opening_ratio", std::to_string(f.max_ratio));
   RecordProperty("profile_l2", std::to_string(f.l2));
-  std::printf("Sneddon: %zu particles, %zu cut bonds, fitted w_max / (4 p a / E') = %.4f, "
-              "largest single cut %.4f, profile L2 = %.4f\n",
-              r.packing.size(), r.cracks[0].cuts.size(), f.max_ratio, f.raw_max_ratio, f.l2);
+  std::printf(
+      "Sneddon: %zu particles, %zu cut bonds, fitted w_max / (4 p a / E') = %.4f, "
+      "largest single cut %.4f, profile L2 = %.4f\n",
+      r.packing.size(), r.cracks[0].cuts.size(), f.max_ratio, f.raw_max_ratio, f.l2);
   EXPECT_NEAR(f.max_ratio, 1.0, fracpipe::tol::kSneddonMax);
   EXPECT_LT(f.l2, fracpipe::tol::kSneddonProfile);
   EXPECT_LT(r.final_residual, 1e-10);

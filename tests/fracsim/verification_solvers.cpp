@@ -41,10 +41,11 @@ TEST(Solvers, DirectAndRelaxationAgreeOnPressurisedCrack) {
   const auto t2 = std::chrono::steady_clock::now();
   ASSERT_TRUE(sr.converged);
   const double diff = (ud - ur).norm() / ud.norm();
-  std::printf("direct: residual %.2e in %.3f s; relaxation: %ld sweeps to %.2e in %.3f s; "
-              "relative difference %.2e\n",
-              sd.residual, std::chrono::duration<double>(t1 - t0).count(), sr.iterations,
-              sr.residual, std::chrono::duration<double>(t2 - t1).count(), diff);
+  std::printf(
+      "direct: residual %.2e in %.3f s; relaxation: %ld sweeps to %.2e in %.3f s; "
+      "relative difference %.2e\n",
+      sd.residual, std::chrono::duration<double>(t1 - t0).count(), sr.iterations, sr.residual,
+      std::chrono::duration<double>(t2 - t1).count(), diff);
   EXPECT_LT(sd.residual, 1e-11);
   EXPECT_LT(diff, fracpipe::tol::kSolverAgreement);
 }

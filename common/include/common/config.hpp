@@ -28,8 +28,8 @@ enum class Kind {
 struct KeyDecl {
   std::string path;
   Kind kind = Kind::kNumber;
-  Dim dim{};                           // kQuantity and kVector
-  int length = 2;                      // kVector
+  Dim dim{};       // kQuantity and kVector
+  int length = 2;  // kVector
   bool required = false;
   std::optional<std::string> default_text;  // as the user would write it: "48 MPa", "true"
   std::optional<double> min, max;           // in SI; inclusive unless *_exclusive
@@ -46,8 +46,7 @@ class Schema {
   KeyDecl& number(const std::string& path, std::optional<double> def, const std::string& doc);
   KeyDecl& integer(const std::string& path, std::optional<long> def, const std::string& doc);
   KeyDecl& boolean(const std::string& path, std::optional<bool> def, const std::string& doc);
-  KeyDecl& string(const std::string& path, std::optional<std::string> def,
-                  const std::string& doc);
+  KeyDecl& string(const std::string& path, std::optional<std::string> def, const std::string& doc);
   KeyDecl& choice(const std::string& path, std::vector<std::string> choices,
                   std::optional<std::string> def, const std::string& doc);
   KeyDecl& quantity(const std::string& path, Dim d, std::optional<std::string> def,
@@ -77,8 +76,7 @@ class Config {
   // "did you mean" suggestion), missing required keys, wrong kinds, wrong unit dimension,
   // values outside range, NaN/Inf, strings not among the choices.
   static Config load_file(const std::string& path, const Schema& schema);
-  static Config load_string(const std::string& text, const std::string& name,
-                            const Schema& schema);
+  static Config load_string(const std::string& text, const std::string& name, const Schema& schema);
 
   bool has(const std::string& path) const;  // given explicitly in the input
   double number(const std::string& path) const;

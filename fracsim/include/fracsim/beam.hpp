@@ -14,7 +14,9 @@ struct BeamSection {
   double E = 1;       // beam Young's modulus
   double G = 1;       // beam shear modulus
   double axial_stiffness() const { return E * width / length; }  // kn = E A / L
-  double phi() const { return 12.0 * E * (width * width * width / 12.0) / (G * width * length * length); }
+  double phi() const {
+    return 12.0 * E * (width * width * width / 12.0) / (G * width * length * length);
+  }
   // Bending coefficient c = E I / (L (1 + Phi)) of the end-moment relations.
   double bending_coefficient() const {
     return E * (width * width * width / 12.0) / (length * (1.0 + phi()));

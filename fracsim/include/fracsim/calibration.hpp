@@ -27,21 +27,21 @@ BiaxialResult biaxial_test(const Packing& p, const MechParams& params, double st
                            double interior_fraction = 0.6, int axis = 0);
 
 struct Calibration {
-  MechParams params;               // calibrated beam modulus and shear ratio
-  BiaxialResult measured;          // the lattice as calibrated
-  double target_modulus = 0;       // E' target
-  double target_poisson = 0;       // plane-strain nu target
-  bool poisson_reachable = true;   // false: nu target above what the lattice reaches
-  int tests = 0;                   // biaxial tests run
-  std::string note;                // human-readable summary for the log
+  MechParams params;              // calibrated beam modulus and shear ratio
+  BiaxialResult measured;         // the lattice as calibrated
+  double target_modulus = 0;      // E' target
+  double target_poisson = 0;      // plane-strain nu target
+  bool poisson_reachable = true;  // false: nu target above what the lattice reaches
+  int tests = 0;                  // biaxial tests run
+  std::string note;               // human-readable summary for the log
 };
 
 // target_modulus is E' (plane strain). With match_poisson, the shear ratio is searched in
 // [min_shear_ratio, max_shear_ratio] for nu' = target_nu / (1 - target_nu); when even the
 // smallest ratio gives less, it stays there and poisson_reachable is false (a 2D pair
 // lattice has nu' <= 1/3, i.e. plane-strain nu <= 1/4).
-Calibration calibrate(const Packing& p, MechParams base, double target_modulus,
-                      double target_nu, bool match_poisson, double strain = 1e-4,
-                      double min_shear_ratio = 0.05, double max_shear_ratio = 20.0);
+Calibration calibrate(const Packing& p, MechParams base, double target_modulus, double target_nu,
+                      bool match_poisson, double strain = 1e-4, double min_shear_ratio = 0.05,
+                      double max_shear_ratio = 20.0);
 
 }  // namespace fracsim

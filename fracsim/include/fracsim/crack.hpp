@@ -10,12 +10,12 @@
 namespace fracsim {
 
 struct Crack {
-  double cx = 0, cy = 0;     // centre (m)
-  double half_length = 1;    // a (m)
-  double angle = 0;          // from the x axis (rad)
-  double pressure = 0;       // internal pressure (Pa)
-  double cohesion = 0;       // strength factor of the cut bonds; 0: open
-  double tx() const;         // unit tangent
+  double cx = 0, cy = 0;   // centre (m)
+  double half_length = 1;  // a (m)
+  double angle = 0;        // from the x axis (rad)
+  double pressure = 0;     // internal pressure (Pa)
+  double cohesion = 0;     // strength factor of the cut bonds; 0: open
+  double tx() const;       // unit tangent
   double ty() const;
 };
 
@@ -40,20 +40,19 @@ void add_crack_pressure(Model& m, const Crack& c, const std::vector<CrackCut>& c
                         double pressure);
 
 // Opening of each cut (relative normal displacement of the plus and minus particles).
-std::vector<double> crack_opening(const Model& m, const Crack& c,
-                                  const std::vector<CrackCut>& cuts, const Eigen::VectorXd& u);
+std::vector<double> crack_opening(const Model& m, const Crack& c, const std::vector<CrackCut>& cuts,
+                                  const Eigen::VectorXd& u);
 
 // Exact displacement of a pressurised straight crack in an infinite plane-strain medium
 // (Westergaard function Z = p (z / sqrt(z^2 - a^2) - 1)), at point (x, y), for modulus E'
 // and plane-strain Poisson ratio nu. Used to prescribe the far field in the Sneddon
 // verification so the finite sample behaves like the infinite medium.
-std::array<double, 2> sneddon_displacement(const Crack& c, double plane_strain_modulus,
-                                           double nu, double x, double y);
+std::array<double, 2> sneddon_displacement(const Crack& c, double plane_strain_modulus, double nu,
+                                           double x, double y);
 
 // Holds every particle within r_max of the container edge at the exact Sneddon
 // displacement of crack `c` (stiff bilateral springs, 100 x mean bond stiffness), instead
 // of walls.
-void prescribe_sneddon_far_field(Model& m, const Crack& c, double plane_strain_modulus,
-                                 double nu);
+void prescribe_sneddon_far_field(Model& m, const Crack& c, double plane_strain_modulus, double nu);
 
 }  // namespace fracsim

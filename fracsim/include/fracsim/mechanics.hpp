@@ -19,9 +19,9 @@ enum class BondState : std::uint8_t { kIntact = 0, kBroken = 1, kNatural = 2 };
 
 // Calibrated lattice constants. Beam width w = width_factor (r_i + r_j) (seed eq. 2.6).
 struct MechParams {
-  double beam_E = 1.0;                 // beam Young's modulus (Pa), set by calibration
-  double shear_ratio = 0.5;            // G_b / E_b: controls the lattice's Poisson ratio
-  double width_factor = 1.0;           // w / (r_i + r_j)
+  double beam_E = 1.0;                  // beam Young's modulus (Pa), set by calibration
+  double shear_ratio = 0.5;             // G_b / E_b: controls the lattice's Poisson ratio
+  double width_factor = 1.0;            // w / (r_i + r_j)
   double wall_stiffness_factor = 10.0;  // wall spring = factor x mean bond kn
   // Weak spring to ground on every dof, relative to the mean bond kn (rotations scaled by
   // r^2). Keeps K positive definite when particles or islands float free (DESIGN 3.2).
@@ -69,7 +69,7 @@ class Model {
 
   // Mutable state.
   std::vector<BondState> state;
-  std::vector<double> break_time;     // -1 while intact; time of breaking
+  std::vector<double> break_time;       // -1 while intact; time of breaking
   std::vector<std::int8_t> break_mode;  // -1 intact, 0 tensile, 1 shear, 2 pre-existing
   Walls walls;
   Eigen::VectorXd f_ext;  // applied forces on every dof (fluid, crack pressure)
@@ -143,14 +143,14 @@ std::unique_ptr<MechanicsSolver> make_relaxation_solver(const RelaxationOptions&
 struct Event {
   double time = 0, x = 0, y = 0;
   int bond = -1;
-  int mode = 0;  // 0 tensile, 1 shear
+  int mode = 0;       // 0 tensile, 1 shear
   double energy = 0;  // elastic energy the bond held when it broke (J per unit thickness)
   double tau = 0;
 };
 
 struct BreakOptions {
-  int bonds_per_solve = 1;         // the seed's one bond at a time
-  long max_breaks = 1000000;       // per call, a guard against runaway failure
+  int bonds_per_solve = 1;    // the seed's one bond at a time
+  long max_breaks = 1000000;  // per call, a guard against runaway failure
 };
 struct BreakStats {
   long breaks = 0, solves = 0;
@@ -161,8 +161,8 @@ struct BreakStats {
 
 // Equilibrate, break the worst bond(s) above tau = 1, re-solve, until none exceeds
 // (DESIGN 3.3). Appends one Event per break.
-BreakStats equilibrate_and_break(Model& m, MechanicsSolver& solver, Eigen::VectorXd& u,
-                                 double time, const BreakOptions& o, std::vector<Event>& events);
+BreakStats equilibrate_and_break(Model& m, MechanicsSolver& solver, Eigen::VectorXd& u, double time,
+                                 const BreakOptions& o, std::vector<Event>& events);
 
 // Failure index of every intact bond at u (0 for broken ones).
 std::vector<double> failure_indices(const Model& m, const Eigen::VectorXd& u);

@@ -19,7 +19,8 @@ struct Scene {
   long seed = 1;
   std::string view = "plan";
   double thickness = 1.0;
-  std::string boundary = "walls";  // or "sneddon_far_field"  // out-of-plane (m): volumes and rates per this height
+  std::string boundary =
+      "walls";  // or "sneddon_far_field"  // out-of-plane (m): volumes and rates per this height
   PackingParams packing;
   bool packing_cache = true;
   double youngs_modulus = 0, poisson_ratio = 0.25;
