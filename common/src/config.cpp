@@ -297,6 +297,8 @@ Parsed parse_value(const KeyDecl& d, const YAML::Node& node, const std::string& 
     case Kind::kQuantity: {
       std::string err;
       auto v = parse_quantity_as(text, d.kind == Kind::kNumber ? dim::kNone : d.dim, &err);
+      if (!v && err.find("not a finite number") != std::string::npos)
+        err += "; " + expectation(d);
       if (!v) fail(file, line, key, err);
       check_range(d, *v, text, file, line, key);
       out.num = *v;
@@ -727,6 +729,43 @@ Config Config::load_file(const std::string& path, const Schema& schema) {
   return load_string(ss.str(), path, schema);
 }
 
+// Line (1-based) of the last '[' or '{' left unclosed in `text`, skipping quoted strings and
+// comments, and the key written before it on that line ("" when none); {0, ""} if none.
+std::pair<int, std::string> unclosed_bracket(const std::string& text) {
+  std::vector<std::pair<int, std::size_t>> stack;  // (line, offset of line start)
+  int line = 1;
+  std::size_t line_start = 0;
+  char quote = 0;
+  for (std::size_t k = 0; k < text.size(); ++k) {
+    const char ch = text[k];
+    if (ch == '\n') {
+      ++line;
+      line_start = k + 1;
+      quote = 0;
+      continue;
+    }
+    if (quote) {
+      if (ch == quote) quote = 0;
+      continue;
+    }
+    if (ch == '#' && (k == 0 || text[k - 1] == ' ' || text[k - 1] == '\t')) {
+      while (k + 1 < text.size() && text[k + 1] != '\n') ++k;
+      continue;
+    }
+    if (ch == '"' || ch == '\'') quote = ch;
+    if (ch == '[' || ch == '{') stack.emplace_back(line, line_start);
+    if ((ch == ']' || ch == '}') && !stack.empty()) stack.pop_back();
+  }
+  if (stack.empty()) return {0, ""};
+  const auto [l, start] = stack.back();
+  const std::size_t end = text.find('\n', start);
+  std::string first = text.substr(start, end == std::string::npos ? std::string::npos : end - start);
+  const std::size_t colon = first.find(':');
+  std::string key = colon == std::string::npos ? "" : trim(first.substr(0, colon));
+  if (!key.empty() && key[0] == '-') key = trim(key.substr(1));
+  return {l, key};
+}
+
 Config Config::load_string(const std::string& text, const std::string& name, const Schema& schema) {
   Config cfg;
   cfg.schema_ = schema;
@@ -738,8 +777,18 @@ Config Config::load_string(const std::string& text, const std::string& name, con
   try {
     root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
-    throw InputError(Location{name, e.mark.line >= 0 ? e.mark.line + 1 : 0}, "(document)",
-                     "not valid YAML: " + e.msg);
+    int line = e.mark.line >= 0 ? e.mark.line + 1 : 0;
+    std::string key = "(document)";
+    // yaml-cpp reports an unclosed '[' or '{' where it gave up (often the next key);
+    // point at the bracket that was left open instead.
+    if (e.msg.find("flow not found") != std::string::npos) {
+      const auto open = unclosed_bracket(text);
+      if (open.first > 0) {
+        line = open.first;
+        if (!open.second.empty()) key = open.second;
+      }
+    }
+    throw InputError(Location{name, line}, key, "not valid YAML: " + e.msg);
   }
   if (!root.IsDefined() || root.IsNull())
     throw InputError(Location{name, 1}, "(document)",

@@ -54,12 +54,21 @@ class DirectSolver final : public MechanicsSolver {
       st.refactored = true;
     } else {
       // Bonds broken since the last solve: remove their beam stiffness (rank 3 each).
-      std::vector<Column> down;
+      // A bond broken under compression is at once a closed contact: add its contact
+      // spring in the same pass (predicted from the last solution) instead of discovering
+      // it one solve later.
+      std::vector<Column> down, up;
       for (int b = 0; b < m.bonds(); ++b)
         if (beam_in_[b] && m.state[b] != BondState::kIntact) {
           append_beam_columns(m, b, down);
           beam_in_[b] = 0;
+          if (m.contacts_enabled && !contact_in_[b] && u.size() == m.dofs() &&
+              elongation(m, b, u) < 0) {
+            append_contact_column(m, b, up);
+            contact_in_[b] = 1;
+          }
         }
+      st.updates += apply(up, true);
       st.updates += apply(down, false);
     }
     for (int pass = 0;; ++pass) {
@@ -80,6 +89,9 @@ class DirectSolver final : public MechanicsSolver {
       st.updates += apply(down, false);
     }
     st.residual = relative_residual(m, u);
+    // The factor is exact for its active set; a large residual means the active set is
+    // wrong (frozen cycling contacts), which callers must hear about.
+    if (!(st.residual < kResidualLimit)) st.converged = false;
     return st;
   }
 
@@ -201,6 +213,7 @@ class DirectSolver final : public MechanicsSolver {
   }
 
   static constexpr int kFreezeAfter = 20;
+  static constexpr double kResidualLimit = 1e-6;
 
   void collect_switches(const Model& m, const Eigen::VectorXd& u, std::vector<Column>& up,
                         std::vector<Column>& down, bool allow_off) {

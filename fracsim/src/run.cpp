@@ -38,9 +38,12 @@ std::array<double, 2> apply_in_situ_stress(Model& m, MechanicsSolver& solver, Ei
     const double err = (got - target).norm() / target.norm();
     spdlog::debug("in-situ stress iteration {}: {:.4g} x {:.4g} MPa (error {:.2g})", it,
                   got[0] / 1e6, got[1] / 1e6, err);
-    if (err < 5e-3) break;
+    if (err < 5e-3) return achieved;
     strain += C * (target - got);
   }
+  spdlog::warn("in-situ stress: walls give {:.4g} x {:.4g} MPa against {:.4g} x {:.4g} MPa after "
+               "12 corrections (the packing may be jammed or too small)",
+               achieved[0] / 1e6, achieved[1] / 1e6, sx / 1e6, sy / 1e6);
   return achieved;
 }
 

@@ -168,7 +168,7 @@ Scene from_config(const common::Config& c) {
                                                  s.packing.r_min, s.packing.r_max));
   const double dmax = 2 * s.packing.r_max;
   if (s.packing.box.width < 4 * dmax || s.packing.box.height < 4 * dmax)
-    throw c.error("domain.width",
+    throw c.error(s.packing.box.width < 4 * dmax ? "domain.width" : "domain.height",
                   fmt::format("domain {} m x {} m is too small for particles of diameter up to "
                               "{} m; expected at least 4 particle diameters each way",
                               s.packing.box.width, s.packing.box.height, dmax));

@@ -81,8 +81,9 @@ TEST(ConfigErrors, UnreadableFile) {
 }
 
 TEST(ConfigErrors, NotYaml) {
-  // yaml-cpp reports the unterminated flow list where it gave up (line 3).
-  expect_error("name: x\nrock: [1, 2\n", "cfg.yaml:3: (document): ", {"not valid YAML"});
+  // yaml-cpp notices the unterminated flow list only at the end (line 3); the error points
+  // at the bracket left open and its key.
+  expect_error("name: x\nrock: [1, 2\n", "cfg.yaml:2: rock: ", {"not valid YAML"});
   expect_error("rock:\n  a: 1\n b: 2\n", "cfg.yaml:3: (document): ", {"not valid YAML"});
 }
 
