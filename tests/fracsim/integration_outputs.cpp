@@ -158,25 +158,20 @@ for grid in root.iter("Grid"):
 print("ok %d" % n if not problems else "\n".join(problems))
 )PY";
 
-// VTK's XDMF reader: prints the point count of the "particles" grid.
+// ParaView's XDMF reader (Debian's python3-paraview; Debian's python3-vtk9 is built
+// without one): prints the point count of the "particles" grid.
 const char* kVtkXdmf = R"PY(
 import sys
 try:
-    import vtk
+    from paraview.simple import XDMFReader
+    from paraview import servermanager
 except ImportError:
     sys.exit(77)
-Reader = getattr(vtk, "vtkXdmfReader", None)
-if Reader is None:
-    try:
-        from vtkmodules.vtkIOXdmf2 import vtkXdmfReader as Reader
-    except ImportError:
-        sys.exit(77)
-r = Reader()
-r.SetFileName(sys.argv[1])
-r.Update()
-out = r.GetOutputDataObject(0)
+r = XDMFReader(FileNames=[sys.argv[1]])
+r.UpdatePipeline()
+out = servermanager.Fetch(r)
 if out is None:
-    sys.exit("vtkXdmfReader produced no output")
+    sys.exit("the XDMF reader produced no output")
 def points(obj, name):
     if obj.IsA("vtkCompositeDataSet"):
         for i in range(obj.GetNumberOfBlocks()):
@@ -184,7 +179,7 @@ def points(obj, name):
             block = obj.GetBlock(i)
             if block is None:
                 continue
-            if meta is not None and meta.Get(vtk.vtkCompositeDataSet.NAME()) == name:
+            if meta is not None and meta.Get(obj.NAME()) == name:
                 return block.GetNumberOfPoints()
             n = points(block, name)
             if n is not None:
@@ -269,14 +264,14 @@ TEST(Outputs, QuickstartFolderIsCompleteAndReadable) {
   ASSERT_EQ(xs.status, 0) << xs.err;
   EXPECT_EQ(xs.out.rfind("ok ", 0), 0u) << xs.out;
 
-  // VTK's XDMF reader (last: Debian's python3-vtk9 is built without it, so this skips there).
+  // ParaView's XDMF reader (python3-paraview, installed by setup.sh).
   const PyResult vx = python(dir, "vtk", kVtkXdmf, {(out / "result.xdmf").string()});
   if (vx.status == kSkipStatus) {
     if (!::testing::Test::HasFailure()) fs::remove_all(dir);
-    GTEST_SKIP() << kPython << ": vtk or its vtkXdmfReader (IOXdmf2) is not available";
+    GTEST_SKIP() << kPython << ": paraview.simple is not available (python3-paraview)";
   }
   ASSERT_EQ(vx.status, 0) << vx.out << vx.err;
-  EXPECT_EQ(std::stol(vx.out), n) << "particles VTK read from result.xdmf";
+  EXPECT_EQ(std::stol(vx.out), n) << "particles ParaView read from result.xdmf";
   EXPECT_EQ(vx.err.find("ERROR"), std::string::npos) << vx.err;
 
   fs::remove_all(dir);
