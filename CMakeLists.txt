@@ -45,6 +45,12 @@ set(FRACPIPE_VERSION "${PROJECT_VERSION}+${FRACPIPE_GIT}")
 
 add_subdirectory(common)
 add_subdirectory(fracsim)
+# Stages that are being built up (issue 4 onward) join when their folder exists.
+foreach(stage flow mapper assim workflows)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${stage}/CMakeLists.txt)
+    add_subdirectory(${stage})
+  endif()
+endforeach()
 
 option(FRACPIPE_TESTS "Build the tests" ON)
 if(FRACPIPE_TESTS)

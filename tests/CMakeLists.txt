@@ -20,3 +20,8 @@ endfunction()
 
 add_subdirectory(common)
 add_subdirectory(fracsim)
+foreach(stage flow mapper assim workflows)
+  if(TARGET ${stage}_lib AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${stage}/CMakeLists.txt)
+    add_subdirectory(${stage})
+  endif()
+endforeach()

@@ -1,0 +1,16 @@
+# mapper (DESIGN 4): fractures -> zigzag conductivity grid, planar equivalent, writers.
+file(GLOB MAPPER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+if(NOT MAPPER_SOURCES)
+  return()  # nothing written yet
+endif()
+add_library(mapper_lib ${MAPPER_SOURCES})
+target_include_directories(mapper_lib PUBLIC include)
+target_link_libraries(mapper_lib PUBLIC common Eigen3::Eigen)
+if(TARGET flow_lib)
+  target_link_libraries(mapper_lib PUBLIC flow_lib)
+endif()
+target_compile_options(mapper_lib PRIVATE -Wall -Wextra)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
+  add_executable(mapper main.cpp)
+  target_link_libraries(mapper PRIVATE mapper_lib CLI11::CLI11)
+endif()
