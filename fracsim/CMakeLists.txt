@@ -1,8 +1,9 @@
-find_package(CGAL QUIET)
+find_package(CGAL REQUIRED)
 file(GLOB FRACSIM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(fracsim_lib ${FRACSIM_SOURCES})
 target_include_directories(fracsim_lib PUBLIC include)
 target_link_libraries(fracsim_lib PUBLIC common CHOLMOD::CHOLMOD Eigen3::Eigen Threads::Threads)
+target_link_libraries(fracsim_lib PRIVATE CGAL::CGAL)
 target_compile_options(fracsim_lib PRIVATE -Wall -Wextra)
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)

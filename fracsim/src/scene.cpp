@@ -140,6 +140,45 @@ const common::Schema& scene_schema() {
     auto& ls = s.integer("load.steps", 1, "Crack pressure ramp steps (equilibrate + break each).");
     ls.min = 1;
     ls.max = 100000;
+    s.section("fluid", "The injected fluid (single phase, slightly compressible).");
+    auto& mu = s.quantity("fluid.viscosity", common::dim::kViscosity, "1 cP", "Viscosity.");
+    mu.min = 0;
+    mu.min_exclusive = true;
+    s.quantity("fluid.compressibility", common::dim::kCompressibility, "4.5e-10 1/Pa",
+               "Fluid compressibility c_f.")
+        .min = 0;
+    s.quantity("rock.permeability", common::dim::kPermeability, "100 nD",
+               "Matrix permeability (flow lattice).")
+        .min = 0;
+    auto& po = s.number("rock.porosity", 0.1, "Matrix porosity (flow lattice storage).");
+    po.min = 0;
+    po.max = 1;
+    s.quantity("rock.compressibility", common::dim::kCompressibility, "0 1/Pa",
+               "Rock (pore) compressibility c_R.")
+        .min = 0;
+    s.quantity("flow.residual_aperture", kLength, "0 m",
+               "Added to the opening of every broken bond's throat (k = b^2/12).")
+        .min = 0;
+    s.list("injection", "Point sources (seed ch. 4): fluid injected into the pore at a point.");
+    s.vector("injection[].at", kLength, 2, std::nullopt, "Where [x, y].").required = true;
+    auto& rate = s.quantity("injection[].rate", common::dim::kRate, std::nullopt,
+                            "Volume rate over the thickness h (e.g. '50 bbl/min').");
+    rate.required = true;
+    rate.min = 0;
+    s.section("time", "Time stepping of the coupled flow-mechanics run (with injection).");
+    auto& te = s.quantity("time.end", common::dim::kTime, "60 s", "End of injection.");
+    te.min = 0;
+    te.min_exclusive = true;
+    auto& ts = s.quantity("time.step", common::dim::kTime, "1 s", "Initial time step.");
+    ts.min = 0;
+    ts.min_exclusive = true;
+    auto& tm = s.quantity("time.max_step", common::dim::kTime, "10 s", "Largest time step.");
+    tm.min = 0;
+    tm.min_exclusive = true;
+    auto& tb = s.integer("time.max_breaks_per_step", 50,
+                         "Cut the time step when more bonds break in one step.");
+    tb.min = 1;
+
     s.section("output", "What result.h5 holds.");
     auto& se = s.integer("output.snapshot_every", 1, "Snapshot every k load steps (0: none).");
     se.min = 0;
@@ -230,6 +269,25 @@ Scene from_config(const common::Config& c) {
                     "sneddon_far_field cannot be combined with in-situ stress (walls apply it); "
                     "expected stress.s_hmin = stress.s_hmax = 0");
   }
+  s.viscosity = c.quantity("fluid.viscosity");
+  s.fluid_compressibility = c.quantity("fluid.compressibility");
+  s.permeability = c.quantity("rock.permeability");
+  s.porosity = c.number("rock.porosity");
+  s.rock_compressibility = c.quantity("rock.compressibility");
+  s.residual_aperture = c.quantity("flow.residual_aperture");
+  for (std::size_t k = 0; k < c.list_size("injection"); ++k) {
+    const std::string pre = fmt::format("injection[{}].", k);
+    const auto at = c.vector(pre + "at");
+    if (at[0] <= b.x0 || at[0] >= b.x1() || at[1] <= b.y0 || at[1] >= b.y1())
+      throw c.error(pre + "at", fmt::format("injection point ({:.4g} m, {:.4g} m) lies outside "
+                                            "the domain; expected a point inside it",
+                                            at[0], at[1]));
+    s.injections.push_back({at[0], at[1], c.quantity(pre + "rate")});
+  }
+  s.end_time = c.quantity("time.end");
+  s.time_step = c.quantity("time.step");
+  s.max_time_step = c.quantity("time.max_step");
+  s.max_breaks_per_time_step = static_cast<int>(c.integer("time.max_breaks_per_step"));
   s.load_steps = static_cast<int>(c.integer("load.steps"));
   s.snapshot_every = static_cast<int>(c.integer("output.snapshot_every"));
   return s;

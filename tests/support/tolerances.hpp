@@ -19,4 +19,15 @@ inline constexpr double kSneddonProfile = 0.10;
 inline constexpr double kSolverAgreement = 1e-6;
 // Patch test: interior mean stress uniform within 5% (random packing fluctuations).
 inline constexpr double kPatch = 0.05;
+// Flow lattice (issue: conjugate flow lattice). Permeability recovered by steady linear and
+// radial flow through a random Delaunay lattice: within 5% (the two-point flux between
+// centroids is not exact on a non-orthogonal lattice; the error is a lattice-averaged bias).
+inline constexpr double kFlowPermeability = 0.05;
+// Transient 1D diffusion against erfc: max |p - p_exact| / p0 over the free pores.
+inline constexpr double kFlowDiffusion = 0.02;
+// Parallel-plate transmissivity of a fixed-aperture crack against b^3 / (12 mu).
+inline constexpr double kFlowCrack = 0.02;
+// Relative mass-balance error of a flow step: round-off of a direct solve with iterative
+// refinement; the issue asks for <= 1e-8.
+inline constexpr double kMassBalance = 1e-8;
 }  // namespace fracpipe::tol

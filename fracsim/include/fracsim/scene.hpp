@@ -35,6 +35,17 @@ struct Scene {
   RelaxationOptions relaxation;
   BreakOptions breaking;
   std::vector<Crack> cracks;
+  // Flow (built and run only when the scene injects: DESIGN 3.7).
+  double viscosity = 1e-3, fluid_compressibility = 4.5e-10;
+  double permeability = 0, porosity = 0.1, rock_compressibility = 0;
+  double residual_aperture = 0;
+  struct Injection {
+    double x = 0, y = 0, rate = 0;  // m, m, m^3/s over the thickness
+  };
+  std::vector<Injection> injections;
+  bool has_flow() const { return !injections.empty(); }
+  double end_time = 60, time_step = 1, max_time_step = 10;
+  int max_breaks_per_time_step = 50;
   int load_steps = 1;
   int snapshot_every = 1;
 };

@@ -1,0 +1,276 @@
+// Conjugate flow lattice (fracsim/flow_lattice.hpp): geometry, conductances, fluid forces,
+// factor updates and mass balance on a small packing.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+#include <vector>
+
+#include "common/error.hpp"
+#include "fracsim/crack.hpp"
+#include "fracsim/flow_lattice.hpp"
+#include "support/tolerances.hpp"
+
+using namespace fracsim;
+
+namespace {
+
+const Packing& small_packing() {
+  static const Packing p = [] {
+    PackingParams pp;
+    pp.box = Box{0, 0, 15, 15};
+    pp.seed = 7;
+    return generate_packing(pp);
+  }();
+  return p;
+}
+
+// Shoelace area of the hull polygon from its edges (each edge oriented by its outward
+// normal, so the sum of x_mid . n l is twice the area).
+double hull_area(const FlowLattice& L, const Packing& p) {
+  double a = 0;
+  for (const HullEdge& e : L.hull())
+    a += 0.5 * e.length * (e.nx * 0.5 * (p.x[e.i] + p.x[e.j]) + e.ny * 0.5 * (p.y[e.i] + p.y[e.j]));
+  return a;
+}
+
+}  // namespace
+
+TEST(FlowLattice, TopologyMatchesDelaunayCounts) {
+  const Packing& p = small_packing();
+  const FlowLattice L(p);
+  const int n = static_cast<int>(p.size()), h = static_cast<int>(L.hull().size());
+  // Planar triangulation of n points with h hull vertices (no collinear hull points).
+  EXPECT_EQ(L.pores(), 2 * n - 2 - h);
+  EXPECT_EQ(L.throats() + h, 3 * n - 3 - h);
+  double area = 0;
+  for (const Pore& q : L.pore_list()) {
+    EXPECT_GT(q.area, 0.0);
+    area += q.area;
+  }
+  EXPECT_NEAR(area, hull_area(L, p), 1e-10 * area);
+  std::set<std::pair<int, int>> pairs;
+  int bonded = 0;
+  for (int t = 0; t < L.throats(); ++t) {
+    const Throat& th = L.throat(t);
+    EXPECT_LT(th.a, th.b);
+    EXPECT_LT(th.i, th.j);
+    EXPECT_GT(th.cos_normal, 0.0);
+    EXPECT_LE(th.cos_normal, 1.0 + 1e-12);
+    EXPECT_TRUE(pairs.insert({th.i, th.j}).second);
+    if (th.bond >= 0) {
+      ++bonded;
+      EXPECT_EQ(p.bonds[th.bond].i, th.i);
+      EXPECT_EQ(p.bonds[th.bond].j, th.j);
+      EXPECT_EQ(L.throat_of_bond(th.bond), t);
+    }
+    // Both pores have the edge among their vertices.
+    for (int k : {th.a, th.b}) {
+      const auto& v = L.pore(k).v;
+      EXPECT_TRUE(std::count(v.begin(), v.end(), th.i) && std::count(v.begin(), v.end(), th.j));
+    }
+  }
+  EXPECT_GT(bonded, L.throats() / 2);
+  // Same packing, same numbering.
+  const FlowLattice L2(p);
+  ASSERT_EQ(L2.throats(), L.throats());
+  for (int t = 0; t < L.throats(); ++t) EXPECT_EQ(L2.throat(t).a, L.throat(t).a);
+}
+
+TEST(FlowLattice, ConductanceAndStorageFormulas) {
+  FlowParams fp;
+  fp.permeability = 2e-15;
+  fp.viscosity = 2e-3;
+  fp.thickness = 3;
+  fp.porosity = 0.2;
+  fp.fluid_compressibility = 1e-9;
+  fp.rock_compressibility = 2e-9;
+  fp.residual_aperture = 1e-5;
+  FlowLattice L(small_packing(), fp);
+  const int t = L.throats() / 2;
+  const Throat& th = L.throat(t);
+  const double gm = 2e-15 * th.length * th.cos_normal * 3 / (2e-3 * th.distance);
+  EXPECT_NEAR(L.conductance(t), gm, 1e-14 * gm);
+  const double s0 = L.storage(th.a);
+  EXPECT_NEAR(s0, 0.2 * L.pore(th.a).area * 3 * 3e-9, 1e-14 * s0);
+  L.set_aperture(t, 1e-4);
+  const double b = 1e-4 + 1e-5;
+  const double gf = b * b * b * 3 / (12 * 2e-3 * th.distance);
+  EXPECT_NEAR(L.conductance(t), gm + gf, 1e-12 * gf);
+  EXPECT_NEAR(L.fracture_volume(th.a), 0.5 * b * th.distance * 3, 1e-18);
+  EXPECT_NEAR(L.storage(th.a), s0 + 0.5 * b * th.distance * 3 * 1e-9, 1e-12 * s0);
+  L.set_fracture_direction(t, th.ny, -th.nx);  // along the edge: floored at 1e-3 distance
+  EXPECT_GE(L.fracture_length(t), 1e-3 * th.distance);
+  L.close(t);
+  EXPECT_NEAR(L.conductance(t), gm, 1e-14 * gm);
+  EXPECT_EQ(L.fracture_volume(th.a), 0.0);
+}
+
+// (e) Uniform pressure: an interior particle feels nothing; the hull particles are pushed
+// outward with p x length x h per hull edge. Checks: total force zero, the virial
+// sum F_i . x_i = 2 p h A_hull (the divergence theorem for the perimeter load), and the
+// x force on the particles right of the centre = p h x the height of the hull at the
+// centre (the midpoints of the two hull edges straddling it), all to round-off.
+TEST(FlowLattice, UniformPressureGivesNoInteriorForce) {
+  const Packing& p = small_packing();
+  FlowParams fp;
+  fp.thickness = 2;
+  const FlowLattice L(p, fp);
+  const double P = 3e7;
+  const std::vector<double> f = L.fluid_forces(std::vector<double>(L.pores(), P));
+  std::set<int> hull;
+  for (const HullEdge& e : L.hull()) hull.insert({e.i, e.j});
+  const double scale = P * 1.0 * fp.thickness;  // p x particle diameter x h
+  double fx = 0, fy = 0, virial = 0, right = 0;
+  const double xc = 7.5;
+  for (int i = 0; i < L.particles(); ++i) {
+    if (!hull.count(i)) {
+      EXPECT_LE(std::hypot(f[2 * i], f[2 * i + 1]), fracpipe::tol::kRoundOff * scale);
+    }
+    fx += f[2 * i];
+    fy += f[2 * i + 1];
+    virial += f[2 * i] * p.x[i] + f[2 * i + 1] * p.y[i];
+    if (p.x[i] > xc) right += f[2 * i];
+  }
+  const double perimeter_load = P * fp.thickness * 60;  // ~ p h x perimeter
+  EXPECT_LE(std::abs(fx), fracpipe::tol::kRoundOff * perimeter_load);
+  EXPECT_LE(std::abs(fy), fracpipe::tol::kRoundOff * perimeter_load);
+  const double A = hull_area(L, p);
+  EXPECT_NEAR(virial, 2 * P * fp.thickness * A, fracpipe::tol::kRoundOff * P * fp.thickness * A);
+  double ytop = -1e9, ybot = 1e9;
+  for (const HullEdge& e : L.hull())
+    if ((p.x[e.i] > xc) != (p.x[e.j] > xc)) {
+      const double ym = 0.5 * (p.y[e.i] + p.y[e.j]);
+      ytop = std::max(ytop, ym);
+      ybot = std::min(ybot, ym);
+    }
+  EXPECT_NEAR(right, P * fp.thickness * (ytop - ybot), fracpipe::tol::kRoundOff * perimeter_load);
+  EXPECT_GT(ytop - ybot, 13.0);  // ~ the box height less a particle diameter
+}
+
+// One pressurised pore pushes its three particles outward: the two edges at vertex v
+// add up to -(length x outward normal) of the opposite edge, so v gets p h l_opp / 2
+// directed away from the opposite edge, i.e. away from the pore.
+TEST(FlowLattice, PressurisedPorePushesItsParticlesOutward) {
+  const Packing& p = small_packing();
+  const FlowLattice L(p);
+  const int k = L.locate(7.5, 7.5);
+  std::vector<double> pr(L.pores(), 0.0);
+  pr[k] = 1e6;
+  const std::vector<double> f = L.fluid_forces(pr);
+  const Pore& q = L.pore(k);
+  for (int c = 0; c < 3; ++c) {
+    const int v = q.v[c], o1 = q.v[(c + 1) % 3], o2 = q.v[(c + 2) % 3];
+    const double lopp = std::hypot(p.x[o2] - p.x[o1], p.y[o2] - p.y[o1]);
+    const double fv = std::hypot(f[2 * v], f[2 * v + 1]);
+    EXPECT_NEAR(fv, 0.5 * 1e6 * lopp, 1e-9 * fv);
+    EXPECT_GT(f[2 * v] * (p.x[v] - q.cx) + f[2 * v + 1] * (p.y[v] - q.cy), 0.0);
+  }
+  for (int i = 0; i < L.particles(); ++i)
+    if (i != q.v[0] && i != q.v[1] && i != q.v[2]) {
+      EXPECT_EQ(f[2 * i], 0.0);
+      EXPECT_EQ(f[2 * i + 1], 0.0);
+    }
+}
+
+TEST(FlowLattice, ThroatsCrossingIncludesCutBonds) {
+  const Packing& p = small_packing();
+  const FlowLattice L(p);
+  Crack c;
+  c.cx = 7.5;
+  c.cy = 7.3;
+  c.half_length = 4;
+  c.angle = 0.4;
+  const auto cuts = cut_bonds(p, c);
+  const auto cross = L.throats_crossing(c.cx - 4 * c.tx(), c.cy - 4 * c.ty(), c.cx + 4 * c.tx(),
+                                        c.cy + 4 * c.ty());
+  const std::set<int> cs(cross.begin(), cross.end());
+  ASSERT_FALSE(cuts.empty());
+  for (const CrackCut& cut : cuts) {
+    const int t = L.throat_of_bond(cut.bond);
+    if (t >= 0) {
+      EXPECT_TRUE(cs.count(t)) << "bond " << cut.bond;
+    }
+  }
+  // The crossing throats form a chain: consecutive ones share a pore.
+  for (std::size_t k = 1; k < cross.size(); ++k) {
+    const Throat &u = L.throat(cross[k - 1]), &v = L.throat(cross[k]);
+    EXPECT_TRUE(u.a == v.a || u.a == v.b || u.b == v.a || u.b == v.b);
+  }
+}
+
+// Rank-1 updates of the LDL' factor give the same pressures as refactorisations.
+TEST(FlowSolver, UpdatesAgreeWithRefactorisation) {
+  FlowParams fp;
+  fp.permeability = 1e-20;
+  FlowLattice L(small_packing(), fp);
+  const std::vector<int> crack = L.throats_crossing(1, 7.3, 14, 7.3);
+  ASSERT_GT(crack.size(), 10u);
+  FlowSolverOptions up, re;
+  up.max_rank1_updates = 1000;
+  re.max_rank1_updates = 0;
+  FlowSolver a(L, up), b(L, re);
+  for (FlowSolver* s : {&a, &b}) {
+    s->set_injection(L.throat(crack[crack.size() / 2]).a, 1e-5);
+    s->fix_pressure(0, 0.0);
+  }
+  int updated = 0;
+  for (std::size_t n = 0; n < crack.size(); ++n) {
+    L.set_aperture(crack[n], 1e-4 * (1 + n % 3));  // opens, and changes earlier ones
+    if (n > 2) L.set_aperture(crack[n - 2], 5e-5);
+    const StepStats sa = a.step(10.0), sb = b.step(10.0);
+    updated += sa.rank1_updates > 0;
+    EXPECT_EQ(sb.rank1_updates, 0);
+    double diff = 0, mag = 0;
+    for (int k = 0; k < L.pores(); ++k) {
+      diff = std::max(diff, std::abs(a.pressure()[k] - b.pressure()[k]));
+      mag = std::max(mag, std::abs(b.pressure()[k]));
+    }
+    EXPECT_LE(diff, fracpipe::tol::kFactorAgreement * mag) << "step " << n;
+    EXPECT_LT(sa.balance.relative_error(), fracpipe::tol::kMassBalance);
+    EXPECT_LT(sb.balance.relative_error(), fracpipe::tol::kMassBalance);
+  }
+  EXPECT_GE(updated, static_cast<int>(crack.size()) - 1);
+}
+
+// Closed domain: everything injected is stored (compressed) or fills the fracture.
+TEST(FlowSolver, ClosedDomainStoresInjection) {
+  FlowParams fp;
+  FlowLattice L(small_packing(), fp);
+  FlowSolver s(L);
+  s.set_injection(L.locate(7.5, 7.5), 1e-6);
+  for (int n = 0; n < 20; ++n) {
+    if (n == 10) L.set_aperture(L.throats() / 2, 1e-4);  // a fracture opens: volume sink
+    const StepStats st = s.step(100.0);
+    EXPECT_LT(st.balance.relative_error(), fracpipe::tol::kMassBalance);
+    EXPECT_EQ(st.balance.leaked, 0.0);
+  }
+  const MassBalance& m = s.cumulative();
+  EXPECT_NEAR(m.injected, 20 * 100 * 1e-6, 1e-15);
+  EXPECT_NEAR(m.fracture, L.total_fracture_volume(), 1e-15);
+  EXPECT_LT(m.relative_error(), fracpipe::tol::kMassBalance);
+  EXPECT_GT(m.stored, 0.0);
+  EXPECT_TRUE(std::isfinite(s.pressure()[0]));
+}
+
+// Changing the set of fixed pores redoes the analysis; a steady solve without any fixed
+// pore has no solution and says so.
+TEST(FlowSolver, FixedSetChangesAndSingularSteady) {
+  FlowLattice L(small_packing());
+  FlowSolver s(L);
+  EXPECT_THROW(s.steady(), common::RunError);
+  s.fix_pressure(0, 1e5);
+  s.fix_pressure(L.pores() - 1, 0.0);
+  const StepStats st = s.steady();
+  EXPECT_LT(st.balance.relative_error(), fracpipe::tol::kMassBalance);
+  EXPECT_NEAR(s.fixed_inflow(0), -s.fixed_inflow(L.pores() - 1),
+              1e-12 * std::abs(s.fixed_inflow(0)));
+  s.release_pressure(L.pores() - 1);
+  s.fix_pressure(L.pores() / 2, 0.0);
+  EXPECT_LT(s.steady().balance.relative_error(), fracpipe::tol::kMassBalance);
+  for (double v : s.pressure()) {
+    EXPECT_GE(v, -1e-6);
+    EXPECT_LE(v, 1e5 + 1e-6);  // maximum principle (positive transmissibilities)
+  }
+}

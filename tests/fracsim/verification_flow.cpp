@@ -1,0 +1,335 @@
+// Darcy flow on the conjugate lattice against exact solutions (DESIGN 7): steady linear
+// and radial flow return the input permeability, transient 1D diffusion follows erfc,
+// a fixed-aperture crack carries b^3 / (12 mu), mass balance holds to round-off.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <set>
+#include <vector>
+
+#include "fracsim/crack.hpp"
+#include "fracsim/flow_lattice.hpp"
+#include "support/tolerances.hpp"
+
+using namespace fracsim;
+
+namespace {
+
+Packing packing(double w, double h, std::uint64_t seed) {
+  PackingParams pp;
+  pp.box = Box{0, 0, w, h};
+  pp.r_min = 0.4;
+  pp.r_max = 0.6;
+  pp.seed = seed;
+  return generate_packing(pp);
+}
+
+// Least-squares slope and intercept of y against x.
+struct Line {
+  double slope = 0, intercept = 0;
+};
+Line fit(const std::vector<double>& x, const std::vector<double>& y) {
+  const double n = static_cast<double>(x.size());
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  for (std::size_t k = 0; k < x.size(); ++k) {
+    sx += x[k];
+    sy += y[k];
+    sxx += x[k] * x[k];
+    sxy += x[k] * y[k];
+  }
+  const double slope = (n * sxy - sx * sy) / (n * sxx - sx * sx);
+  return {slope, (sy - slope * sx) / n};
+}
+
+// Hull of the lattice: its area and x extent give the mean height of the flow domain.
+double hull_area(const FlowLattice& L) {
+  double a = 0;
+  for (const Pore& p : L.pore_list()) a += p.area;
+  return a;
+}
+
+struct Extent {
+  double x0, x1, y0, y1;
+};
+Extent extent(const Packing& p) {
+  return {*std::min_element(p.x.begin(), p.x.end()), *std::max_element(p.x.begin(), p.x.end()),
+          *std::min_element(p.y.begin(), p.y.end()), *std::max_element(p.y.begin(), p.y.end())};
+}
+
+// Fixed pressures on the pores within one mean particle diameter of the left and right
+// container walls.
+void fix_ends(const FlowLattice& L, FlowSolver& s, const Box& box, double d, double pl, double pr) {
+  for (int k = 0; k < L.pores(); ++k) {
+    if (L.pore(k).cx < box.x0 + d) s.fix_pressure(k, pl);
+    if (L.pore(k).cx > box.x1() - d) s.fix_pressure(k, pr);
+  }
+}
+
+// Conductance-weighted mean x of the fixed pores on the left that touch free pores: where
+// the Dirichlet value sits (cell-centred scheme: at the fixed pores' centroids).
+double left_boundary_x(const FlowLattice& L, const FlowSolver& s, double xmid) {
+  double num = 0, den = 0;
+  for (int t = 0; t < L.throats(); ++t) {
+    const Throat& th = L.throat(t);
+    if (s.is_fixed(th.a) == s.is_fixed(th.b)) continue;
+    const int f = s.is_fixed(th.a) ? th.a : th.b;
+    if (L.pore(f).cx > xmid) continue;
+    num += L.conductance(t) * L.pore(f).cx;
+    den += L.conductance(t);
+  }
+  return num / den;
+}
+
+double left_inflow(const FlowLattice& L, const FlowSolver& s, double xmid) {
+  double q = 0;
+  for (int k = 0; k < L.pores(); ++k)
+    if (s.is_fixed(k) && L.pore(k).cx < xmid) q += s.fixed_inflow(k);
+  return q;
+}
+
+}  // namespace
+
+// (a) Steady linear flow, no-flow top and bottom. k_eff = Q mu / (A |dp/dx|), with dp/dx
+// the least-squares gradient of the free pores at least 5 m from either fixed zone (so the
+// uncertain position of the Dirichlet boundaries does not enter) and A = h x the mean
+// height of the lattice (hull area / hull width: the lattice spans the particle centres,
+// not the container).
+TEST(FlowVerification, SteadyLinearFlowReturnsPermeability) {
+  for (std::uint64_t seed : {1, 2}) {
+    const Packing p = packing(40, 20, seed);
+    FlowParams fp;
+    fp.permeability = 1e-15;
+    const FlowLattice L(p, fp);
+    FlowSolver s(L);
+    const Box box{0, 0, 40, 20};
+    fix_ends(L, s, box, 1.0, 1e6, 0.0);
+    const StepStats st = s.steady();
+    std::vector<double> x, y;
+    for (int k = 0; k < L.pores(); ++k)
+      if (!s.is_fixed(k) && L.pore(k).cx > 6 && L.pore(k).cx < 34) {
+        x.push_back(L.pore(k).cx);
+        y.push_back(s.pressure()[k]);
+      }
+    const Line g = fit(x, y);
+    const Extent e = extent(p);
+    const double height = hull_area(L) / (e.x1 - e.x0);
+    const double Q = left_inflow(L, s, 20);
+    const double k_eff = Q * fp.viscosity / (height * fp.thickness * -g.slope);
+    std::printf(
+        "linear seed %d: %d pores, Q = %.6e m3/s, dp/dx = %.6e Pa/m, height %.3f m -> "
+        "k_eff / k = %.4f; mass balance %.2e\n",
+        static_cast<int>(seed), L.pores(), Q, g.slope, height, k_eff / fp.permeability,
+        st.balance.relative_error());
+    EXPECT_NEAR(k_eff / fp.permeability, 1.0, fracpipe::tol::kFlowPermeability);
+    EXPECT_LT(st.balance.relative_error(), fracpipe::tol::kMassBalance);
+  }
+}
+
+// (b) Steady radial flow from a central injection pore to a fixed-pressure circle of
+// radius 18 m. Thiem: p(r) = p(R) + Q mu / (2 pi k h) ln(R / r), so k comes from the slope
+// of p against ln r over 3 m < r < 14 m (away from the well pore and the boundary, whose
+// effective radii are uncertain by a pore).
+TEST(FlowVerification, SteadyRadialFlowMatchesThiem) {
+  const Packing p = packing(40, 40, 3);
+  FlowParams fp;
+  fp.permeability = 2e-15;
+  const FlowLattice L(p, fp);
+  FlowSolver s(L);
+  const double xc = 20, yc = 20, R = 18, Q = 1e-6;
+  for (int k = 0; k < L.pores(); ++k)
+    if (std::hypot(L.pore(k).cx - xc, L.pore(k).cy - yc) > R) s.fix_pressure(k, 0.0);
+  const int well = L.locate(xc, yc);
+  s.set_injection(well, Q);
+  const StepStats st = s.steady();
+  std::vector<double> lr, pr;
+  for (int k = 0; k < L.pores(); ++k) {
+    const double r = std::hypot(L.pore(k).cx - xc, L.pore(k).cy - yc);
+    if (r > 3 && r < 14) {
+      lr.push_back(std::log(r));
+      pr.push_back(s.pressure()[k]);
+    }
+  }
+  const Line g = fit(lr, pr);
+  const double k_eff = -Q * fp.viscosity / (2 * M_PI * fp.thickness * g.slope);
+  std::printf("radial: %d pores, %zu in the fit, k_eff / k = %.4f; mass balance %.2e\n", L.pores(),
+              lr.size(), k_eff / fp.permeability, st.balance.relative_error());
+  EXPECT_NEAR(k_eff / fp.permeability, 1.0, fracpipe::tol::kFlowPermeability);
+  EXPECT_LT(st.balance.relative_error(), fracpipe::tol::kMassBalance);
+}
+
+// (c) Transient 1D diffusion: pressure step p0 at the left end of an 80 m x 12 m strip,
+// no flow elsewhere, p(x, t) = p0 erfc((x - x_b) / (2 sqrt(D t))), D = k / (mu phi c_t).
+// x_b = conductance-weighted mean centroid x of the fixed pores that touch free pores
+// (in this cell-centred scheme the Dirichlet value sits at the fixed pores' centroids).
+// Compared at 2 sqrt(D t) = 20 m: error norm = max |p - p_exact| / p0 over the interior
+// free pores, those whose centroid is more than 1 m (a particle diameter) inside the
+// lattice's top and bottom. The excluded row holds the flat triangles between nearly
+// collinear wall particles (edges up to ~7 m, cos_normal ~ 0.01): weakly connected, they
+// lag by up to 6-17% (printed) without affecting the interior. 800 backward-Euler steps;
+// 1600 steps change the error by the amount printed (time discretisation).
+TEST(FlowVerification, TransientDiffusionMatchesErfc) {
+  const Packing p = packing(80, 12, 4);
+  FlowParams fp;
+  fp.permeability = 1e-15;
+  fp.porosity = 0.1;
+  fp.fluid_compressibility = 4.5e-10;
+  fp.rock_compressibility = 5e-10;
+  const FlowLattice L(p, fp);
+  const double D = fp.permeability / (fp.viscosity * fp.porosity *
+                                      (fp.fluid_compressibility + fp.rock_compressibility));
+  const double p0 = 1e6, t_end = 100.0 / D;  // 2 sqrt(D t) = 20 m
+  const Extent ext = extent(p);
+  auto run = [&](int steps, double* mb_worst, double* edge_err) {
+    FlowSolver s(L);
+    for (int k = 0; k < L.pores(); ++k)
+      if (L.pore(k).cx < 1.0) s.fix_pressure(k, p0);
+    *mb_worst = 0;
+    for (int n = 0; n < steps; ++n) {
+      const StepStats st = s.step(t_end / steps);
+      *mb_worst = std::max(*mb_worst, st.balance.relative_error());
+    }
+    const double xb = left_boundary_x(L, s, 40);
+    double err = 0;
+    for (int k = 0; k < L.pores(); ++k) {
+      if (s.is_fixed(k)) continue;
+      const double exact = p0 * std::erfc((L.pore(k).cx - xb) / (2 * std::sqrt(D * t_end)));
+      const double e = std::abs(s.pressure()[k] - exact) / p0;
+      const bool interior = L.pore(k).cy > ext.y0 + 1 && L.pore(k).cy < ext.y1 - 1;
+      (interior ? err : *edge_err) = std::max(interior ? err : *edge_err, e);
+    }
+    return std::make_pair(err, xb);
+  };
+  double mb1 = 0, mb2 = 0, edge1 = 0, edge2 = 0;
+  const auto [err, xb] = run(800, &mb1, &edge1);
+  const auto [err2, xb2] = run(1600, &mb2, &edge2);
+  (void)xb2;
+  std::printf(
+      "diffusion: %d pores, D = %.4g m2/s, x_b = %.3f m, interior max |p - p_exact| / p0 = "
+      "%.4f (800 steps), %.4f (1600 steps); top/bottom row %.4f; worst step mass balance "
+      "%.2e\n",
+      L.pores(), D, xb, err, err2, edge1, std::max(mb1, mb2));
+  EXPECT_LT(err, fracpipe::tol::kFlowDiffusion);
+  EXPECT_LT(std::max(mb1, mb2), fracpipe::tol::kMassBalance);
+}
+
+// (d) A straight crack of fixed aperture across the sample, matrix nearly impermeable.
+// The crack's flow path is the chain of pores the crack line passes through, joined by
+// the throats of the edges it crosses: cut_bonds gives the bonded ones; the crossing
+// edges without a bond (pairs whose gap exceeded the bonding distance) are open too, else
+// the chain would be interrupted by matrix throats. The pore centroids zig-zag about the
+// line, so each crack throat represents the crack length between its pores measured along
+// the crack (set_fracture_direction), and the pressure gradient is the slope of p against
+// the position along the crack of the chain's free pores. Transmissivity per unit height
+// = Q / (h |dp/ds|), against b^3 / (12 mu).
+TEST(FlowVerification, CrackCarriesParallelPlateFlow) {
+  const Packing p = packing(40, 20, 5);
+  FlowParams fp;
+  fp.permeability = 1e-21;
+  FlowLattice L(p, fp);
+  Crack c;
+  c.cx = 20;
+  c.cy = 10.05;
+  c.half_length = 25;
+  c.angle = 0.0;
+  const auto cuts = cut_bonds(p, c);
+  std::set<int> crack;
+  for (const CrackCut& cut : cuts)
+    if (L.throat_of_bond(cut.bond) >= 0) crack.insert(L.throat_of_bond(cut.bond));
+  const std::size_t bonded = crack.size();
+  for (int t : L.throats_crossing(-5, c.cy, 45, c.cy)) crack.insert(t);
+  const double b = 2e-4;
+  double zigzag = 0, along = 0;
+  FlowLattice Lz(p, fp);  // same crack with the default length (centroid distance)
+  for (int t : crack) {
+    zigzag += L.throat(t).distance;
+    Lz.set_aperture(t, b);
+    L.set_aperture(t, b);
+    L.set_fracture_direction(t, c.tx(), c.ty());
+    along += L.fracture_length(t);
+  }
+  auto measure = [&](const FlowLattice& lat) {
+    FlowSolver s(lat);
+    fix_ends(lat, s, Box{0, 0, 40, 20}, 1.0, 1e6, 0.0);
+    const StepStats st = s.steady();
+    std::vector<double> x, y;
+    std::set<int> chain;
+    for (int t : crack) chain.insert({lat.throat(t).a, lat.throat(t).b});
+    for (int k : chain)
+      if (!s.is_fixed(k) && lat.pore(k).cx > 5 && lat.pore(k).cx < 35) {
+        x.push_back(lat.pore(k).cx);
+        y.push_back(s.pressure()[k]);
+      }
+    const Line g = fit(x, y);
+    const double Q = left_inflow(lat, s, 20);
+    return std::make_pair(Q / (fp.thickness * -g.slope), st.balance.relative_error());
+  };
+  const double exact = b * b * b / (12 * fp.viscosity);
+  const auto [T, mb] = measure(L);
+  const auto [Tz, mbz] = measure(Lz);
+  std::printf(
+      "crack: %zu crack throats (%zu bonded), zig-zag length / along-crack length = %.4f; "
+      "transmissivity / (b^3 / 12 mu) = %.4f (along-crack lengths), %.4f (centroid "
+      "distances); mass balance %.2e\n",
+      crack.size(), bonded, zigzag / along, T / exact, Tz / exact, std::max(mb, mbz));
+  EXPECT_NEAR(T / exact, 1.0, fracpipe::tol::kFlowCrack);
+  EXPECT_LT(std::max(mb, mbz), fracpipe::tol::kMassBalance);
+}
+
+// (f) Contrast 1e12 and more: nanodarcy matrix (1e-21 m^2) with an open fracture of
+// aperture 1 mm (k_f = b^2/12 = 8e-8 m^2), injection into the fracture while it grows
+// (throats open and apertures widen every step, so the fracture-volume sink and the
+// rank-1 updates are exercised), far boundary fixed. Every step stays finite and balanced.
+TEST(FlowVerification, MassBalanceWithExtremeContrast) {
+  const Packing p = packing(40, 20, 6);
+  FlowParams fp;
+  fp.permeability = 1e-21;
+  fp.porosity = 0.05;
+  fp.residual_aperture = 1e-5;
+  FlowLattice L(p, fp);
+  const std::vector<int> crack = L.throats_crossing(2, 10.05, 38, 10.05);
+  ASSERT_GT(crack.size(), 40u);
+  FlowSolver s(L);
+  for (int k = 0; k < L.pores(); ++k) {
+    const Pore& q = L.pore(k);
+    if (q.cx < 1 || q.cx > 39 || q.cy < 1 || q.cy > 19) s.fix_pressure(k, 0.0);
+  }
+  const int mid = static_cast<int>(crack.size() / 2);
+  s.set_injection(L.throat(crack[mid]).a, 1e-3);
+  double worst = 0, pmax = 0;
+  int updated = 0, refactored = 0;
+  const int steps = 200;
+  for (int n = 0; n < steps; ++n) {
+    // The fracture grows one throat each way per step from the middle, apertures grow.
+    const int half = std::min(mid, n / 2 + 1);
+    for (int m = mid - half; m <= mid + half && m < static_cast<int>(crack.size()); ++m)
+      L.set_aperture(crack[m], 1e-3 * (1 + 0.001 * n));
+    const StepStats st = s.step(1.0);
+    worst = std::max(worst, st.balance.relative_error());
+    updated += st.rank1_updates > 0;
+    refactored += st.refactored;
+    for (double v : s.pressure()) {
+      ASSERT_TRUE(std::isfinite(v));
+      pmax = std::max(pmax, v);
+    }
+  }
+  double gmin = 1e300, gmax = 0;
+  for (int t = 0; t < L.throats(); ++t) {
+    gmin = std::min(gmin, L.conductance(t));
+    gmax = std::max(gmax, L.conductance(t));
+  }
+  EXPECT_GT(gmax / gmin, 1e12);
+  const MassBalance& tot = s.cumulative();
+  std::printf(
+      "contrast: conductance max / min = %.2g, %d steps (%d with rank-1 updates, %d "
+      "refactorisations), worst step mass "
+      "balance %.2e, cumulative %.2e (injected %.4g, stored %.4g, fracture %.4g, leaked "
+      "%.4g m3), max p %.4g Pa\n",
+      gmax / gmin, steps, updated, refactored, worst, tot.relative_error(), tot.injected,
+      tot.stored, tot.fracture, tot.leaked, pmax);
+  EXPECT_LT(worst, fracpipe::tol::kMassBalance);
+  EXPECT_LT(tot.relative_error(), fracpipe::tol::kMassBalance);
+  EXPECT_GT(tot.fracture, 0.0);
+}
