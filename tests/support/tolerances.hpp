@@ -30,4 +30,10 @@ inline constexpr double kFlowCrack = 0.02;
 // Relative mass-balance error of a flow step: round-off of a direct solve with iterative
 // refinement; the issue asks for <= 1e-8.
 inline constexpr double kMassBalance = 1e-8;
+// Built-in forward model (issue 4) against erfc and the line source: within 1% as the issue
+// asks (max norm at the compared cells and times; measured errors are printed by the test).
+inline constexpr double kBuiltinAnalytic = 0.01;
+// Per-step mass balance of the built-in model (accumulation vs well volumes, relative):
+// round-off of a direct solve refined in flux form; the issue asks for <= 1e-10.
+inline constexpr double kBuiltinMassBalance = 1e-10;
 }  // namespace fracpipe::tol
