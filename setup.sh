@@ -10,7 +10,7 @@ PACKAGES=(
   libcli11-dev libspdlog-dev libfmt-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev clang-format
   python3 python3-numpy python3-matplotlib python3-h5py python3-vtk9 paraview python3-paraview
-  openfoam libopm-simulators-bin libopm-common-dev
+  openfoam libopm-simulators-bin libopm-common-dev libopm-common-bin dpkg-dev
   slurm-wlm munge
 )
 
@@ -29,6 +29,7 @@ else
 fi
 
 BUILD_DIR="${BUILD_DIR:-build}"
+flow/openfoam/fetch_headers.sh
 cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build "$BUILD_DIR" -j"$(nproc)"
 echo "setup: built into $BUILD_DIR/ (fracsim: $BUILD_DIR/fracsim/fracsim)"

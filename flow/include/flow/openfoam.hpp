@@ -1,0 +1,113 @@
+#pragma once
+// OpenFOAM forward model (DESIGN 5, second bullet): the project's own solver
+// fracpipeDarcyFoam (flow/openfoam/solver/) for the same equation as the built-in model,
+//
+//   V phi c_t dp/dt = sum_faces T/mu (p_nb - p) + sum_wells WI (p_w - p),
+//
+// on the same Cartesian grid with the same harmonic two-point transmissibilities and
+// Peaceman indices, so the two agree to the linear solver's tolerance. This runner writes
+// a complete case (constant/polyMesh written directly, no blockMesh), runs the solver with
+// WM_PROJECT_DIR set and its log captured, checks its exit and reads the results back.
+// A case can be continued from its latest time folder after p, K or porosity there were
+// edited (the EnKF's restart). SI throughout; rates > 0 are injection, as in builtin.hpp.
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "flow/builtin.hpp"
+#include "flow/grid.hpp"
+
+namespace flow {
+
+// ---- external programs (shared with the OPM runner) ---------------------------------------
+
+// Runs argv[0] (looked up on PATH when it has no '/') with the arguments argv[1..], as an
+// argument vector (posix_spawn, no shell), stdin from /dev/null, stdout and stderr into
+// `log_path` (truncated). `env` entries are set or replaced in the child's environment.
+// Returns the exit status (128 + signal when killed). Throws common::RunError when the
+// program cannot be started (e.g. "checkMesh: not found ... (install Debian's openfoam)").
+int run_program(const std::vector<std::string>& argv, const std::string& log_path,
+                const std::vector<std::pair<std::string, std::string>>& env = {});
+
+namespace openfoam {
+
+// WM_PROJECT_DIR every OpenFOAM binary needs (DESIGN 8): $WM_PROJECT_DIR when set, else
+// the Debian package's /usr/share/openfoam.
+std::string project_dir();
+
+// The fracpipeDarcyFoam executable: $FRACPIPE_DARCYFOAM when set, else the one this build
+// made (empty when the build had no OpenFOAM headers: flow/openfoam/fetch_headers.sh).
+std::string solver_path();
+
+struct Options {
+  std::string linear_solver = "GAMG";  // "GAMG" (large grids) or "PCG" (DIC)
+  // Normalised residual of OpenFOAM's solvers, relTol 0. DESIGN 8: near 1e-10 or mass
+  // drifts.
+  double tolerance = 1e-10;
+  int write_interval = 1;  // write a time folder every N steps (the last one always)
+};
+
+// Everything a case needs. Constant time step (controlDict deltaT).
+struct Case {
+  Grid grid;
+  Fluid fluid;
+  std::vector<Well> wells;               // control and target fixed for the whole run
+  std::vector<double> initial_pressure;  // per cell (Pa); empty: fluid.reference_pressure
+  double dt = 0;                         // s, > 0
+  int steps = 0;                         // > 0
+};
+
+// Writes DIR/{system,constant,0}: polyMesh (patches xmin..zmax, type wall), 0/p, 0/K
+// (volVectorField (kx ky kz), m^2), 0/porosity (writePrecision 17, so a restart is exact),
+// constant/transportProperties (mu, ct), constant/wells (rw and skin, so the solver
+// computes Peaceman's index from the K it starts from; or, when a completion has a
+// well_index, WI per completion in m^3 = builtin's index times mu),
+// system/{controlDict,fvSchemes,fvSolution}. Replaces an existing case in DIR. Throws
+// common::InputError on an invalid case (same checks as BuiltinModel), common::RunError on I/O
+// errors.
+void write_case(const std::string& dir, const Case& c, const Options& options = {});
+
+// Sets endTime so that the next run() continues `steps` more steps from the latest time
+// folder (startFrom latestTime).
+void extend(const std::string& dir, int steps);
+
+struct RunInfo {
+  std::string log;     // captured solver output
+  double seconds = 0;  // wall clock of the solver process
+};
+
+// Runs the solver on DIR from its latest time folder. The log goes to
+// DIR/log.fracpipeDarcyFoam (log.fracpipeDarcyFoam.1, .2, ... when a log exists). A
+// missing solver or a non-zero exit throws common::RunError naming the log file.
+RunInfo run(const std::string& dir);
+
+// Runs an OpenFOAM utility (e.g. {"checkMesh"}) on DIR with `-case DIR` appended; the log
+// goes to DIR/log.<utility>. Throws common::RunError naming the log on a non-zero exit.
+RunInfo run_utility(const std::string& dir, const std::vector<std::string>& argv);
+// checkMesh; throws common::RunError naming the log unless it reports "Mesh OK.".
+void check_mesh(const std::string& dir);
+
+// Time folder names of DIR, sorted by time ("0", "3600", ...).
+std::vector<std::string> time_folders(const std::string& dir);
+// A cell field of a time folder: scalar (p, porosity) or the components of K.
+std::vector<double> read_scalar_field(const std::string& dir, const std::string& time,
+                                      const std::string& name);
+// K of a time folder as {kx, ky, kz}, each per cell.
+std::vector<std::vector<double>> read_permeability(const std::string& dir, const std::string& time);
+// Edit a time folder before continuing (the EnKF's update).
+void write_pressure(const std::string& dir, const std::string& time, const std::vector<double>& p);
+void write_permeability(const std::string& dir, const std::string& time,
+                        const std::vector<double>& kx, const std::vector<double>& ky,
+                        const std::vector<double>& kz);
+
+// Per-step results from postProcessing/{wells,balance}.csv, well order as in the case
+// (`wells` of write_case). Pressures of every written time folder after the first one
+// when keep_pressures. Throws common::RunError naming the file when it is missing or bad.
+Series read_results(const std::string& dir, bool keep_pressures = true);
+
+// write_case + run + read_results.
+Series run_case(const std::string& dir, const Case& c, const Options& options = {},
+                bool keep_pressures = true);
+
+}  // namespace openfoam
+}  // namespace flow
