@@ -58,7 +58,17 @@ class DirectSolver final : public MechanicsSolver {
       // spring in the same pass (predicted from the last solution) instead of discovering
       // it one solve later.
       std::vector<Column> down, up;
-      for (int b = 0; b < m.bonds(); ++b)
+      for (int b = 0; b < m.bonds(); ++b) {
+        // A bond restored by a rejected (rolled back) time step comes back as an update.
+        if (!beam_in_[b] && m.state[b] == BondState::kIntact) {
+          append_beam_columns(m, b, up);
+          beam_in_[b] = 1;
+          if (contact_in_[b]) {
+            append_contact_column(m, b, down);
+            contact_in_[b] = 0;
+          }
+          continue;
+        }
         if (beam_in_[b] && m.state[b] != BondState::kIntact) {
           append_beam_columns(m, b, down);
           beam_in_[b] = 0;
@@ -68,6 +78,7 @@ class DirectSolver final : public MechanicsSolver {
             contact_in_[b] = 1;
           }
         }
+      }
       st.updates += apply(up, true);
       st.updates += apply(down, false);
     }

@@ -173,6 +173,21 @@ void write_outputs(const Scene& scene, const RunResult& r, const std::string& h5
     h.write(g + "/bond_state", s.bond_state);
     h.attribute(g, "time", s.time);
   }
+  if (!r.pore_pressure.empty()) {
+    h.write("/flow/x", r.pore_x);
+    h.write("/flow/y", r.pore_y);
+    h.write("/flow/pressure", r.pore_pressure);
+    h.attribute("/flow", "meaning", "pore (Delaunay triangle) centroids and final pressures");
+  }
+  for (const WellboreSeries& w : r.wellbores) {
+    const std::string g = "/wellbore/" + w.name;
+    h.write(g + "/time", w.time);
+    h.write(g + "/pressure", w.pressure);
+    h.write(g + "/rate", w.rate);
+    h.attribute(g, "x", w.x);
+    h.attribute(g, "y", w.y);
+    h.attribute(g, "injected_volume_m3", w.injected);
+  }
   for (std::size_t c = 0; c < r.cracks.size(); ++c) {
     const CrackResult& cr = r.cracks[c];
     std::vector<double> sv, w;

@@ -41,9 +41,10 @@ std::array<double, 2> apply_in_situ_stress(Model& m, MechanicsSolver& solver, Ei
     if (err < 5e-3) return achieved;
     strain += C * (target - got);
   }
-  spdlog::warn("in-situ stress: walls give {:.4g} x {:.4g} MPa against {:.4g} x {:.4g} MPa after "
-               "12 corrections (the packing may be jammed or too small)",
-               achieved[0] / 1e6, achieved[1] / 1e6, sx / 1e6, sy / 1e6);
+  spdlog::warn(
+      "in-situ stress: walls give {:.4g} x {:.4g} MPa against {:.4g} x {:.4g} MPa after "
+      "12 corrections (the packing may be jammed or too small)",
+      achieved[0] / 1e6, achieved[1] / 1e6, sx / 1e6, sy / 1e6);
   return achieved;
 }
 
@@ -149,6 +150,81 @@ Snapshot take_snapshot(const Model& m, const Eigen::VectorXd& u, double t) {
   return s;
 }
 
+// Per injection point: the cluster of broken bonds connected to it (through shared
+// particles), its length along its principal axis, largest aperture and the deviation of
+// that axis from S_Hmax (y).
+nlohmann::json fracture_summary(const Scene& scene, const RunResult& r, const Model& m,
+                                const Eigen::VectorXd& u) {
+  nlohmann::json out = nlohmann::json::array();
+  const Packing& p = r.packing;
+  const int n = m.particles();
+  // Union-find over particles joined by broken bonds.
+  std::vector<int> parent(n);
+  for (int i = 0; i < n; ++i) parent[i] = i;
+  auto find = [&](int i) {
+    while (parent[i] != i) i = parent[i] = parent[parent[i]];
+    return i;
+  };
+  for (int b = 0; b < m.bonds(); ++b)
+    if (m.state[b] == BondState::kBroken) parent[find(p.bonds[b].i)] = find(p.bonds[b].j);
+  for (std::size_t k = 0; k < scene.injections.size(); ++k) {
+    const auto& inj = scene.injections[k];
+    // Broken bonds within 2 r_max of the source seed the cluster.
+    std::vector<int> roots;
+    for (int b = 0; b < m.bonds(); ++b) {
+      if (m.state[b] != BondState::kBroken) continue;
+      const Bond& bd = p.bonds[b];
+      const double mx = 0.5 * (p.x[bd.i] + p.x[bd.j]), my = 0.5 * (p.y[bd.i] + p.y[bd.j]);
+      if (std::hypot(mx - inj.x, my - inj.y) < 4 * scene.packing.r_max) roots.push_back(find(bd.i));
+    }
+    std::vector<double> xs, ys;
+    double max_ap = 0;
+    for (int b = 0; b < m.bonds(); ++b) {
+      if (m.state[b] != BondState::kBroken) continue;
+      const Bond& bd = p.bonds[b];
+      if (std::find(roots.begin(), roots.end(), find(bd.i)) == roots.end()) continue;
+      xs.push_back(0.5 * (p.x[bd.i] + p.x[bd.j]));
+      ys.push_back(0.5 * (p.y[bd.i] + p.y[bd.j]));
+      const double dx = p.x[bd.j] - p.x[bd.i], dy = p.y[bd.j] - p.y[bd.i], len = std::hypot(dx, dy);
+      max_ap = std::max(
+          max_ap,
+          (dx * (u[3 * bd.j] - u[3 * bd.i]) + dy * (u[3 * bd.j + 1] - u[3 * bd.i + 1])) / len);
+    }
+    double length = 0, deviation = 0;
+    if (xs.size() >= 2) {
+      double mx = 0, my = 0;
+      for (std::size_t q = 0; q < xs.size(); ++q) {
+        mx += xs[q];
+        my += ys[q];
+      }
+      mx /= xs.size();
+      my /= xs.size();
+      double sxx = 0, syy = 0, sxy = 0;
+      for (std::size_t q = 0; q < xs.size(); ++q) {
+        sxx += (xs[q] - mx) * (xs[q] - mx);
+        syy += (ys[q] - my) * (ys[q] - my);
+        sxy += (xs[q] - mx) * (ys[q] - my);
+      }
+      const double ang = 0.5 * std::atan2(2 * sxy, sxx - syy);  // principal axis from x
+      const double tx = std::cos(ang), ty = std::sin(ang);
+      double lo = 1e300, hi = -1e300;
+      for (std::size_t q = 0; q < xs.size(); ++q) {
+        const double s = (xs[q] - mx) * tx + (ys[q] - my) * ty;
+        lo = std::min(lo, s);
+        hi = std::max(hi, s);
+      }
+      length = hi - lo;
+      deviation = std::abs(90.0 - std::abs(ang * 180.0 / M_PI));  // from the y axis
+    }
+    out.push_back({{"perforation", fmt::format("injection{}", k)},
+                   {"broken_bonds", xs.size()},
+                   {"length_m", length},
+                   {"max_aperture_m", max_ap},
+                   {"tip_deviation_deg", deviation}});
+  }
+  return out;
+}
+
 }  // namespace
 
 RunResult simulate(const Scene& scene, const RunOptions& opt) {
@@ -220,7 +296,15 @@ RunResult simulate(const Scene& scene, const RunOptions& opt) {
   for (const Crack& c : scene.cracks) pressurized |= c.pressure > 0;
   if (pressurized) r.effects.push_back("crack_pressure");
 
-  {
+  if (scene.has_flow()) {
+    r.effects.push_back("flow");
+    r.effects.push_back("injection");
+    // Pressurised cracks keep their full pressure; the injection drives the run.
+    m.f_ext.setZero();
+    for (const CrackResult& cr : r.cracks)
+      add_crack_pressure(m, cr.crack, cr.cuts, cr.crack.pressure);
+    detail::run_coupled(scene, m, *solver, u, r, timer);
+  } else {
     auto sc = timer.scope("mechanics");
     common::Progress progress("load step", scene.load_steps);
     for (int step = 1; step <= scene.load_steps; ++step) {
@@ -270,7 +354,7 @@ RunResult simulate(const Scene& scene, const RunOptions& opt) {
   j["effects"] = r.effects;
   nlohmann::json timing = nlohmann::json::object();
   for (const auto& [name, sec] : timer.all()) timing[name] = sec;
-  timing["flow"] = 0.0;  // no flow lattice in this scene: built and run only when present
+  if (!scene.has_flow()) timing["flow"] = 0.0;  // no flow lattice: built and run only when present
   timing["total"] = total;
   j["timing_s"] = timing;
   j["elastic"] = {{"plane_strain_modulus_Pa", r.calibration.measured.plane_strain_modulus},
@@ -285,7 +369,22 @@ RunResult simulate(const Scene& scene, const RunOptions& opt) {
   if (std::find(r.effects.begin(), r.effects.end(), "in_situ_stress") != r.effects.end())
     j["in_situ_stress_Pa"] = {{"s_hmin", r.in_situ_stress[0]}, {"s_hmax", r.in_situ_stress[1]}};
   j["wellbores"] = nlohmann::json::array();
-  j["fractures"] = nlohmann::json::array();
+  for (const WellboreSeries& w : r.wellbores) {
+    const double peak =
+        w.pressure.empty() ? 0.0 : *std::max_element(w.pressure.begin(), w.pressure.end());
+    j["wellbores"].push_back({{"name", w.name},
+                              {"breakdown_pressure_Pa", peak},
+                              {"final_pressure_Pa", w.pressure.empty() ? 0.0 : w.pressure.back()},
+                              {"injected_volume_m3", w.injected}});
+  }
+  if (scene.has_flow()) {
+    j["mass_balance_relative_error"] = r.max_mass_balance_error;
+    j["mass_balance_cumulative_relative_error"] = r.cumulative_mass_balance_error;
+    j["flow_steps"] = r.flow_steps;
+    j["time_step_cuts"] = r.time_step_cuts;
+    j["end_time_s"] = r.end_time;
+  }
+  j["fractures"] = fracture_summary(scene, r, m, u);
   nlohmann::json cracks = nlohmann::json::array();
   for (const CrackResult& cr : r.cracks) {
     double wmax = 0;

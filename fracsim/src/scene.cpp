@@ -159,6 +159,18 @@ const common::Schema& scene_schema() {
     s.quantity("flow.residual_aperture", kLength, "0 m",
                "Added to the opening of every broken bond's throat (k = b^2/12).")
         .min = 0;
+    s.section("flow.coupling", "Flow-mechanics iterations within a time step.");
+    auto& ci = s.integer("flow.coupling.max_iterations", 30, "Iteration limit per step.");
+    ci.min = 1;
+    auto& ct = s.number("flow.coupling.tolerance", 1e-4,
+                        "Relative pressure change between iterations to stop at.");
+    ct.min = 1e-14;
+    ct.max = 1;
+    auto& cr = s.number("flow.coupling.relaxation", 0.5,
+                        "Under-relaxation of the pressure handed to the mechanics.");
+    cr.min = 0;
+    cr.min_exclusive = true;
+    cr.max = 1;
     s.list("injection", "Point sources (seed ch. 4): fluid injected into the pore at a point.");
     s.vector("injection[].at", kLength, 2, std::nullopt, "Where [x, y].").required = true;
     auto& rate = s.quantity("injection[].rate", common::dim::kRate, std::nullopt,
@@ -284,6 +296,9 @@ Scene from_config(const common::Config& c) {
                                             at[0], at[1]));
     s.injections.push_back({at[0], at[1], c.quantity(pre + "rate")});
   }
+  s.coupling_max_iterations = static_cast<int>(c.integer("flow.coupling.max_iterations"));
+  s.coupling_tolerance = c.number("flow.coupling.tolerance");
+  s.coupling_relaxation = c.number("flow.coupling.relaxation");
   s.end_time = c.quantity("time.end");
   s.time_step = c.quantity("time.step");
   s.max_time_step = c.quantity("time.max_step");

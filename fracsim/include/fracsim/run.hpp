@@ -7,6 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "common/log.hpp"
 #include "fracsim/calibration.hpp"
 #include "fracsim/scene.hpp"
 
@@ -29,6 +30,13 @@ struct CrackResult {
   std::vector<double> opening;  // per cut at the end
 };
 
+struct WellboreSeries {
+  std::string name;
+  double x = 0, y = 0;
+  std::vector<double> time, pressure, rate;  // s, Pa (pore pressure at the source), m^3/s
+  double injected = 0;                       // m^3
+};
+
 struct RunResult {
   Packing packing;
   Calibration calibration;
@@ -42,6 +50,13 @@ struct RunResult {
   std::array<double, 2> in_situ_stress{0, 0};  // achieved mean wall stress (x, y), compressive
   std::vector<std::string> effects;
   nlohmann::json summary;
+  // Flow (only when the scene injects).
+  std::vector<WellboreSeries> wellbores;
+  std::vector<double> pore_x, pore_y, pore_pressure;
+  double max_mass_balance_error = 0;  // largest per-step relative error
+  double cumulative_mass_balance_error = 0;
+  long flow_steps = 0, time_step_cuts = 0, coupling_passes = 0;
+  double end_time = 0;
   double final_residual = 0;
 };
 
@@ -49,6 +64,13 @@ struct RunResult {
 RunResult simulate(const Scene& scene, const RunOptions& opt = {});
 // simulate() and write DIR/result.h5, DIR/result.xdmf, DIR/summary.json atomically.
 RunResult run_to_folder(const Scene& scene, const std::string& out_dir, const RunOptions& opt = {});
+
+namespace detail {
+// The coupled loop (DESIGN 3.4, seed 2.4.5): flow step, fluid forces, equilibrate and
+// break, apertures updated; adaptive time steps.
+void run_coupled(const Scene& scene, Model& m, MechanicsSolver& solver, Eigen::VectorXd& u,
+                 RunResult& r, common::PhaseTimer& timer);
+}  // namespace detail
 
 void write_outputs(const Scene& scene, const RunResult& r, const std::string& h5_path,
                    const std::string& xdmf_path, const std::string& h5_name_in_xdmf);

@@ -46,6 +46,8 @@ struct Scene {
   bool has_flow() const { return !injections.empty(); }
   double end_time = 60, time_step = 1, max_time_step = 10;
   int max_breaks_per_time_step = 50;
+  int coupling_max_iterations = 30;
+  double coupling_tolerance = 1e-4, coupling_relaxation = 0.5;
   int load_steps = 1;
   int snapshot_every = 1;
 };

@@ -1,0 +1,273 @@
+// The coupled hydraulic-fracturing loop (DESIGN 3.4-3.5, seed 2.4.5), run only when the
+// scene injects fluid: per time step, solve the flow on the conjugate lattice, push the
+// particles with the pore pressures, equilibrate and break bonds, update the apertures.
+#include <algorithm>
+#include <cmath>
+
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include "common/error.hpp"
+#include "fracsim/flow_lattice.hpp"
+#include "fracsim/run.hpp"
+
+namespace fracsim::detail {
+namespace {
+
+double pair_opening(const Model& m, int i, int j, const Eigen::VectorXd& u) {
+  const Packing& p = m.packing();
+  const double dx = p.x[j] - p.x[i], dy = p.y[j] - p.y[i], len = std::hypot(dx, dy);
+  return (dx * (u[3 * j] - u[3 * i]) + dy * (u[3 * j + 1] - u[3 * i + 1])) / len;
+}
+
+// Apertures of the flow lattice from the mechanics. A broken (or pre-cut) bond's throat is
+// a fracture with the pair's opening as aperture. An unbonded pair is a void between the
+// discs, not a crack: it opens as a fracture only where a crack passes, i.e. when both of
+// its pores also touch a broken bond; otherwise it carries matrix flow only (so elastic
+// opening of unbonded pairs far from cracks does not fake conductance in a tight matrix).
+void update_apertures(const Model& m, const Eigen::VectorXd& u, FlowLattice& lat,
+                      const std::vector<int>& throat_bond) {
+  const int nt = lat.throats();
+  std::vector<char> pore_cracked(lat.pores(), 0);
+  for (int t = 0; t < nt; ++t) {
+    const int b = throat_bond[t];
+    if (b >= 0 && m.state[b] != BondState::kIntact) {
+      pore_cracked[lat.throat(t).a] = 1;
+      pore_cracked[lat.throat(t).b] = 1;
+    }
+  }
+  for (int t = 0; t < nt; ++t) {
+    const Throat& th = lat.throat(t);
+    const int b = throat_bond[t];
+    const bool broken = b >= 0 && m.state[b] != BondState::kIntact;
+    const bool void_in_crack = b < 0 && pore_cracked[th.a] && pore_cracked[th.b];
+    if (!broken && !void_in_crack) {
+      if (lat.is_open(t)) lat.close(t);
+      continue;
+    }
+    const double open = std::max(0.0, pair_opening(m, th.i, th.j, u));
+    if (!lat.is_open(t) || lat.aperture(t) != open) {
+      lat.set_aperture(t, open);
+      // The crack runs across the pair: its tangent is normal to the pair's line.
+      const Packing& p = m.packing();
+      const double dx = p.x[th.j] - p.x[th.i], dy = p.y[th.j] - p.y[th.i];
+      const double len = std::hypot(dx, dy);
+      lat.set_fracture_direction(t, -dy / len, dx / len);
+    }
+  }
+}
+
+}  // namespace
+
+void run_coupled(const Scene& scene, Model& m, MechanicsSolver& solver, Eigen::VectorXd& u,
+                 RunResult& r, common::PhaseTimer& timer) {
+  FlowParams fp;
+  fp.viscosity = scene.viscosity;
+  fp.thickness = scene.thickness;
+  fp.fluid_compressibility = scene.fluid_compressibility;
+  fp.rock_compressibility = scene.rock_compressibility;
+  fp.porosity = scene.porosity;
+  fp.permeability = scene.permeability;
+  fp.residual_aperture = scene.residual_aperture;
+  std::unique_ptr<FlowLattice> lat;
+  {
+    auto sc = timer.scope("flow_setup");
+    lat = std::make_unique<FlowLattice>(r.packing, fp);
+  }
+  spdlog::info("flow lattice: {} pores, {} throats", lat->pores(), lat->throats());
+  std::vector<int> throat_bond(lat->throats());
+  for (int t = 0; t < lat->throats(); ++t) throat_bond[t] = lat->throat(t).bond;
+  FlowSolver fs(*lat);
+  std::vector<int> source_pores;
+  for (std::size_t k = 0; k < scene.injections.size(); ++k) {
+    const auto& inj = scene.injections[k];
+    const int pore = lat->locate(inj.x, inj.y);
+    fs.set_injection(pore, inj.rate);
+    source_pores.push_back(pore);
+    WellboreSeries w;
+    w.name = fmt::format("injection{}", k);
+    w.x = inj.x;
+    w.y = inj.y;
+    r.wellbores.push_back(w);
+  }
+  update_apertures(m, u, *lat, throat_bond);
+  fs.set_pressure(std::vector<double>(lat->pores(), 0.0));
+
+  const Eigen::VectorXd f_mech = m.f_ext;  // crack pressures, if any (held constant)
+  double t = 0, dt = std::min(scene.time_step, scene.end_time);
+  const double min_dt = scene.time_step * 1e-6;
+  long step = 0;
+  double injected_total = 0, stored_total = 0, fracture_total = 0, leaked_total = 0;
+  common::Progress progress("time step", -1);
+  while (t < scene.end_time * (1 - 1e-12)) {
+    dt = std::min(dt, scene.end_time - t);
+    // Flow and mechanics iterated within the step (seed 2.4.5, DESIGN 3.4): the
+    // fracture volume depends on the pressure through the mechanics, and a one-pass
+    // (explicit) coupling oscillates with growing amplitude once a crack opens (measured:
+    // the injection pressure flipped sign every step). Each pass redoes the flow step from
+    // the start-of-step state with the latest apertures; the pressure handed to the
+    // mechanics is under-relaxed. Bonds break only after the pressure has settled, then the
+    // step is iterated again with the new cracks.
+    const std::vector<double> p_start = fs.pressure();
+    const Eigen::VectorXd u_start = u;
+    std::vector<BondState> state_start = m.state;
+    const std::vector<double> break_time_start = m.break_time;
+    const std::vector<std::int8_t> break_mode_start = m.break_mode;
+    const std::size_t events_start = r.events.size();
+    const bool contacts_start = m.contacts_enabled;
+    bool rejected = false;
+    std::vector<double> p_mech = p_start;
+    StepStats ss;
+    BreakStats bs;
+    int passes = 0;
+    auto apply_fluid_forces = [&](const std::vector<double>& pr) {
+      const std::vector<double> ff = lat->fluid_forces(pr);
+      m.f_ext = f_mech;
+      for (int i = 0; i < m.particles(); ++i) {
+        m.f_ext[3 * i] += ff[2 * i] / scene.thickness;
+        m.f_ext[3 * i + 1] += ff[2 * i + 1] / scene.thickness;
+      }
+    };
+    for (int round = 0;; ++round) {
+      double change = 0;
+      for (int it = 0; it < scene.coupling_max_iterations; ++it) {
+        ++passes;
+        {
+          auto sc = timer.scope("flow");
+          // Reference: start-of-step pressures, bond states and fracture volumes, so a
+          // bond broken in this step brings its whole opening as new volume to fill.
+          std::swap(m.state, state_start);
+          update_apertures(m, u_start, *lat, throat_bond);
+          fs.set_pressure(p_start);
+          std::swap(m.state, state_start);
+          update_apertures(m, u, *lat, throat_bond);
+          ss = fs.step(dt);
+        }
+        const std::vector<double>& p_new = fs.pressure();
+        double num = 0, den = 0;
+        for (std::size_t k = 0; k < p_new.size(); ++k) {
+          num += (p_new[k] - p_mech[k]) * (p_new[k] - p_mech[k]);
+          den += p_new[k] * p_new[k];
+        }
+        change = den > 0 ? std::sqrt(num / den) : std::sqrt(num);
+        const double w = it == 0 ? 1.0 : scene.coupling_relaxation;
+        for (std::size_t k = 0; k < p_new.size(); ++k)
+          p_mech[k] = w * p_new[k] + (1 - w) * p_mech[k];
+        auto sc = timer.scope("mechanics");
+        apply_fluid_forces(p_mech);
+        const SolveStats st = solver.solve(m, u);
+        if (!st.converged)
+          throw common::RunError(
+              fmt::format("t = {:.6g} s: mechanics did not converge (relative residual {:.3g})",
+                          t + dt, st.residual));
+        if (change < scene.coupling_tolerance) break;
+      }
+      if (change >= scene.coupling_tolerance)
+        spdlog::warn(
+            "t = {:.4g} s: flow-mechanics coupling left a pressure change of {:.2g} "
+            "after {} iterations (flow.coupling.max_iterations)",
+            t + dt, change, scene.coupling_max_iterations);
+      {
+        auto sc = timer.scope("breaking");
+        BreakOptions bo = scene.breaking;
+        bo.max_breaks = std::min<long>(bo.max_breaks, scene.max_breaks_per_time_step + 1);
+        bs = equilibrate_and_break(m, solver, u, t + dt, bo, r.events);
+      }
+      if (static_cast<long>(r.events.size() - events_start) > scene.max_breaks_per_time_step &&
+          dt > min_dt) {
+        rejected = true;  // too much failure in one step: redo it shorter
+        break;
+      }
+      if (!bs.last.converged)
+        throw common::RunError(
+            fmt::format("t = {:.6g} s: mechanics did not converge (relative residual {:.3g})",
+                        t + dt, bs.last.residual));
+      r.final_residual = bs.last.residual;
+      if (bs.breaks == 0 || round >= 20) break;
+    }
+    if (rejected) {
+      m.state = state_start;
+      m.break_time = break_time_start;
+      m.break_mode = break_mode_start;
+      m.contacts_enabled = contacts_start;
+      r.events.resize(events_start);
+      u = u_start;
+      update_apertures(m, u_start, *lat, throat_bond);
+      fs.set_pressure(p_start);
+      m.f_ext = f_mech;
+      dt = std::max(min_dt, dt / 4);
+      ++r.time_step_cuts;
+      spdlog::info(
+          "t = {:.4g} s: more than {} bonds broke in one step; step rejected, retried "
+          "with dt = {:.3g} s",
+          t, scene.max_breaks_per_time_step, dt);
+      continue;
+    }
+    update_apertures(m, u, *lat, throat_bond);
+    const double err = ss.balance.relative_error();
+    r.max_mass_balance_error = std::max(r.max_mass_balance_error, err);
+    if (!std::isfinite(err) || err > 1e-8)
+      throw common::RunError(fmt::format(
+          "t = {:.6g} s: fluid mass balance broken (relative error {:.3g} > 1e-8)", t + dt, err));
+    injected_total += ss.balance.injected;
+    stored_total += ss.balance.stored;
+    fracture_total += ss.balance.fracture;
+    leaked_total += ss.balance.leaked;
+    r.coupling_passes += passes;
+    for (double pk : fs.pressure())
+      if (!std::isfinite(pk))
+        throw common::RunError(fmt::format("t = {:.6g} s: pore pressure is not finite", t + dt));
+    t += dt;
+    ++step;
+    for (std::size_t k = 0; k < r.wellbores.size(); ++k) {
+      WellboreSeries& w = r.wellbores[k];
+      w.time.push_back(t);
+      w.pressure.push_back(fs.pressure()[source_pores[k]]);
+      w.rate.push_back(scene.injections[k].rate);
+      w.injected += scene.injections[k].rate * dt;
+    }
+    if (scene.snapshot_every > 0 && step % scene.snapshot_every == 0) {
+      Snapshot s;
+      s.time = t;
+      const int n = m.particles();
+      s.ux.resize(n);
+      s.uy.resize(n);
+      s.theta.resize(n);
+      for (int i = 0; i < n; ++i) {
+        s.ux[i] = u[3 * i];
+        s.uy[i] = u[3 * i + 1];
+        s.theta[i] = u[3 * i + 2];
+      }
+      for (auto st : m.state) s.bond_state.push_back(static_cast<std::int32_t>(st));
+      r.snapshots.push_back(std::move(s));
+    }
+    // Adaptive step (DESIGN 3.4): shorter when many bonds broke, longer when none did.
+    if (r.events.size() == events_start) {
+      dt = std::min(scene.max_time_step, dt * 1.5);
+    }
+    progress.update(step,
+                    fmt::format("t = {:.4g} s, p = {:.4g} MPa, {} bonds broken", t,
+                                r.wellbores.empty() ? 0.0 : r.wellbores[0].pressure.back() / 1e6,
+                                r.events.size()));
+  }
+  progress.finish();
+  r.flow_steps = step;
+  r.end_time = t;
+  {
+    MassBalance total;
+    total.injected = injected_total;
+    total.stored = stored_total;
+    total.fracture = fracture_total;
+    total.leaked = leaked_total;
+    r.cumulative_mass_balance_error = total.relative_error();
+  }
+  r.pore_x.resize(lat->pores());
+  r.pore_y.resize(lat->pores());
+  for (int k = 0; k < lat->pores(); ++k) {
+    r.pore_x[k] = lat->pore(k).cx;
+    r.pore_y[k] = lat->pore(k).cy;
+  }
+  r.pore_pressure = fs.pressure();
+}
+
+}  // namespace fracsim::detail
