@@ -9,7 +9,7 @@ PACKAGES=(
   libeigen3-dev libsuitesparse-dev libyaml-cpp-dev libhdf5-dev libcgal-dev
   libcli11-dev libspdlog-dev libfmt-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev clang-format
-  python3 python3-numpy python3-matplotlib python3-h5py python3-vtk9 paraview python3-paraview
+  python3 python3-numpy python3-matplotlib python3-h5py paraview python3-paraview
   openfoam libopm-simulators-bin libopm-common-dev libopm-common-bin dpkg-dev
   slurm-wlm munge
 )

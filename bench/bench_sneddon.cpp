@@ -1,8 +1,11 @@
 // Accuracy vs cost on Sneddon's pressurised crack (cases/verification/sneddon.yaml with the
-// particle size varied): half-length a = 20 m, 240 m (12 a) square domain, p = 1 MPa, E = 40
-// GPa, nu = 0.2, unbreakable bonds, calibrate_poisson off, direct solver, no packing cache.
+// particle size varied): half-length a = 20 m, 160 m (8 a) square domain whose edge particles
+// are held at the exact infinite-medium Sneddon displacement (domain.boundary:
+// sneddon_far_field), p = 1 MPa, E = 40 GPa, nu = 0.2, unbreakable bonds, calibrate_poisson
+// off, direct solver, no packing cache. Maximum opening = amplitude w0 of the least-squares
+// fit w0 sqrt(1 - s^2/a^2) over all cut bonds.
 //
-//   bench_sneddon [--ratios 5,10,15,20] [--seeds 3,4] [--csv FILE] [--quick]
+//   bench_sneddon [--ratios 5,10,15,20,25] [--seeds 3,4] [--csv FILE] [--quick]
 //
 // ratio = a / d with d = r_min + r_max the mean particle diameter (r in [0.4 d, 0.6 d]).
 // Writes one CSV row per (ratio, seed): particles, errors, wall times of genesis,
@@ -62,7 +65,7 @@ std::string scene_text(double a, double ratio, long seed) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::vector<double> ratios = {5, 10, 15, 20};
+  std::vector<double> ratios = {5, 10, 15, 20, 25};
   std::vector<double> seeds = {3, 4};
   std::string csv = "sneddon.csv";
   double a = 20;
@@ -80,7 +83,7 @@ int main(int argc, char** argv) {
       seeds = {3};
     } else {
       std::fprintf(stderr,
-                   "usage: bench_sneddon [--ratios 5,10,15,20] [--seeds 3,4] [--csv FILE] "
+                   "usage: bench_sneddon [--ratios 5,10,15,20,25] [--seeds 3,4] [--csv FILE] "
                    "[--quick]\n");
       return 2;
     }
