@@ -1,5 +1,5 @@
 // OPM Flow through the runner (issue 4): the shipped SPE1 and SPE9 decks (OPM opm-data,
-// ODbL; ../shared/data/opm-data/NOTICE.md) run, and the ESmry reader returns the same
+// ODbL; data/opm-data/NOTICE.md) run, and the ESmry reader returns the same
 // WBHP, WOPR, WGOR and FOPT series as opm-common's `summary` tool prints. The decks are
 // copied into a temporary folder first (the source is read-only); the copies get the
 // summary vectors the decks do not request (FOPT in both, WGOR in SPE9) added to their
@@ -30,7 +30,8 @@ namespace {
 // the printout's rounding: 5e-7 absolute, or 5e-7 relative for the "%e" values.
 constexpr double kPrintRounding = 5.1e-7;
 
-const fs::path kData = fs::path(FRACPIPE_SOURCE_DIR) / ".." / "shared" / "data" / "opm-data";
+// A copy of ../shared/data/opm-data ships in data/opm-data with its licence notice.
+const fs::path kData = fs::path(FRACPIPE_SOURCE_DIR) / "data" / "opm-data";
 
 std::string temp_dir(const std::string& tag) {
   std::string pattern = (fs::temp_directory_path() / ("fracpipe-opm-" + tag + "-XXXXXX")).string();
