@@ -62,3 +62,22 @@ TEST_P(Sneddon, OpeningMatchesExactSolution) {
 }
 // Two packings: the lattice is random, the verdict must not hang on one realisation.
 INSTANTIATE_TEST_SUITE_P(Seeds, Sneddon, ::testing::Values(3, 4));
+
+// The same Sneddon scene with the seed's relaxation solver: both solvers reach the same
+// displacements at the same (tight) residual.
+TEST(SneddonSolvers, RelaxationAgreesWithDirect) {
+  Scene s = load_scene(FRACPIPE_SOURCE_DIR "/cases/verification/sneddon.yaml");
+  RunOptions opt;
+  opt.cache_dir = "-";
+  const RunResult direct = simulate(s, opt);
+  s.solver = "relaxation";
+  s.relaxation.tolerance = 1e-11;
+  const RunResult relax = simulate(s, opt);
+  const double diff = (direct.u - relax.u).norm() / direct.u.norm();
+  std::printf(
+      "Sneddon, %zu particles: direct residual %.2e, relaxation residual %.2e, "
+      "relative displacement difference %.2e\n",
+      direct.packing.size(), direct.final_residual, relax.final_residual, diff);
+  EXPECT_LT(relax.final_residual, 1e-10);
+  EXPECT_LT(diff, fracpipe::tol::kSolverAgreement);
+}
