@@ -18,6 +18,30 @@ function(fracpipe_test name)
     DISCOVERY_TIMEOUT 60)
 endfunction()
 
+# fracpipe_stage_tests(STAGE LIB): in tests/STAGE/, unit_*.cpp become one executable
+# STAGE_unit_tests (label unit); verification_*, validation_*, stability_*, integration_*
+# files one executable each with that label; files named *_slow.cpp also carry `slow`
+# (left out by the default ctest run).
+function(fracpipe_stage_tests stage lib)
+  file(GLOB unit_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit_*.cpp)
+  if(unit_sources)
+    fracpipe_test(${stage}_unit_tests SOURCES ${unit_sources} LIBS ${lib} LABELS unit)
+    target_compile_options(${stage}_unit_tests PRIVATE -Wall -Wextra)
+  endif()
+  foreach(kind verification validation stability integration)
+    file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${kind}_*.cpp)
+    foreach(src ${sources})
+      get_filename_component(stem ${src} NAME_WE)
+      set(labels ${kind})
+      if(stem MATCHES "_slow$")
+        list(APPEND labels slow)
+      endif()
+      fracpipe_test(${stage}_${stem} SOURCES ${src} LIBS ${lib} LABELS ${labels} TIMEOUT 1800)
+      target_compile_options(${stage}_${stem} PRIVATE -Wall -Wextra)
+    endforeach()
+  endforeach()
+endfunction()
+
 add_subdirectory(common)
 add_subdirectory(fracsim)
 foreach(stage flow mapper assim workflows)

@@ -227,19 +227,7 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& solver, Eigen::V
       w.injected += scene.injections[k].rate * dt;
     }
     if (scene.snapshot_every > 0 && step % scene.snapshot_every == 0) {
-      Snapshot s;
-      s.time = t;
-      const int n = m.particles();
-      s.ux.resize(n);
-      s.uy.resize(n);
-      s.theta.resize(n);
-      for (int i = 0; i < n; ++i) {
-        s.ux[i] = u[3 * i];
-        s.uy[i] = u[3 * i + 1];
-        s.theta[i] = u[3 * i + 2];
-      }
-      for (auto st : m.state) s.bond_state.push_back(static_cast<std::int32_t>(st));
-      r.snapshots.push_back(std::move(s));
+      r.snapshots.push_back(take_snapshot(m, u, t));
     }
     // Adaptive step (DESIGN 3.4): shorter when many bonds broke, longer when none did.
     if (r.events.size() == events_start) {

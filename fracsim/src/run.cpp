@@ -133,7 +133,9 @@ Calibration calibrate_scene(const Scene& scene, const Packing& packing, const st
   return c;
 }
 
-Snapshot take_snapshot(const Model& m, const Eigen::VectorXd& u, double t) {
+}  // namespace
+
+Snapshot detail::take_snapshot(const Model& m, const Eigen::VectorXd& u, double t) {
   Snapshot s;
   s.time = t;
   const int n = m.particles();
@@ -149,6 +151,8 @@ Snapshot take_snapshot(const Model& m, const Eigen::VectorXd& u, double t) {
   for (auto st : m.state) s.bond_state.push_back(static_cast<std::int32_t>(st));
   return s;
 }
+
+namespace {
 
 // Per injection point: the cluster of broken bonds connected to it (through shared
 // particles), its length along its principal axis, largest aperture and the deviation of
@@ -325,7 +329,7 @@ RunResult simulate(const Scene& scene, const RunOptions& opt) {
       r.final_residual = bs.last.residual;
       if (scene.snapshot_every > 0 &&
           (step % scene.snapshot_every == 0 || step == scene.load_steps))
-        r.snapshots.push_back(take_snapshot(m, u, t));
+        r.snapshots.push_back(detail::take_snapshot(m, u, t));
       progress.update(step, fmt::format("{} bonds broken", r.events.size()));
     }
     progress.finish();

@@ -1,17 +1,1 @@
-# unit_*.cpp: one executable, label unit. verification_*.cpp: one executable each, label
-# verification. Files named *_slow.cpp also carry the label slow (left out by default).
-file(GLOB UNIT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit_*.cpp)
-if(UNIT_SOURCES)
-  fracpipe_test(mapper_unit_tests SOURCES ${UNIT_SOURCES} LIBS mapper_lib LABELS unit)
-endif()
-foreach(kind verification validation stability integration)
-  file(GLOB SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${kind}_*.cpp)
-  foreach(src ${SOURCES})
-    get_filename_component(stem ${src} NAME_WE)
-    set(labels ${kind})
-    if(stem MATCHES "_slow$")
-      list(APPEND labels slow)
-    endif()
-    fracpipe_test(mapper_${stem} SOURCES ${src} LIBS mapper_lib LABELS ${labels} TIMEOUT 1800)
-  endforeach()
-endforeach()
+fracpipe_stage_tests(mapper mapper_lib)

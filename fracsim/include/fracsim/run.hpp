@@ -66,6 +66,7 @@ RunResult simulate(const Scene& scene, const RunOptions& opt = {});
 RunResult run_to_folder(const Scene& scene, const std::string& out_dir, const RunOptions& opt = {});
 
 namespace detail {
+Snapshot take_snapshot(const Model& m, const Eigen::VectorXd& u, double t);
 // The coupled loop (DESIGN 3.4, seed 2.4.5): flow step, fluid forces, equilibrate and
 // break, apertures updated; adaptive time steps.
 void run_coupled(const Scene& scene, Model& m, MechanicsSolver& solver, Eigen::VectorXd& u,
