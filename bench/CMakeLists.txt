@@ -4,3 +4,13 @@ foreach(b bench_genesis bench_mechanics bench_sneddon)
   target_link_libraries(${b} PRIVATE fracsim_lib)
   target_compile_options(${b} PRIVATE -Wall -Wextra)
 endforeach()
+
+# Forward models and mapping (issue 4): the built-in, OpenFOAM and OPM runners of flow_lib
+# and the zigzag mapping of mapper_lib.
+if(TARGET mapper_lib)
+  foreach(b bench_forward bench_mapping)
+    add_executable(${b} ${b}.cpp)
+    target_link_libraries(${b} PRIVATE flow_lib mapper_lib)
+    target_compile_options(${b} PRIVATE -Wall -Wextra)
+  endforeach()
+endif()

@@ -40,7 +40,10 @@ std::string project_dir();
 std::string solver_path();
 
 struct Options {
-  std::string linear_solver = "GAMG";  // "GAMG" (large grids) or "PCG" (DIC)
+  // "PCG" (DIC) or "GAMG". PCG is the default: measured (docs/benchmarks.md section 3),
+  // GAMG with GaussSeidel never reached the 1e-10 normalised residual on 100x100 and
+  // 200x200 grids (every step hit the 10000-iteration cap) while PCG took 212 and 432.
+  std::string linear_solver = "PCG";
   // Normalised residual of OpenFOAM's solvers, relTol 0. DESIGN 8: near 1e-10 or mass
   // drifts.
   double tolerance = 1e-10;
