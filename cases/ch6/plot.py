@@ -1,0 +1,105 @@
+#!/usr/bin/python3
+"""Plots of the chapter 6 study: per case, oil recovery factor and average reservoir
+pressure vs time for model 1 (nonplanar, zigzag) and model 2 (planar equivalent).
+
+Reads OPM's summary through the `summary` tool (opm-common). The mapper's deck asks for
+FOPT and FPR but not FOIP, so the initial oil in place is taken from the first
+"Currently in place" field-totals table of flow's PRT file (the t = 0 report).
+RF = FOPT / OIP(t=0). Writes figures/caseN.png and RESULTS.md.
+"""
+import os
+import re
+import subprocess
+
+import matplotlib
+import numpy as np
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+OUT = os.path.join(HERE, "out")
+FIG = os.path.join(HERE, "figures")
+TABLE = {1: (100, 5, 0.5), 2: (100, 5, 0.9), 3: (100, 10, 0.5), 4: (100, 10, 0.9),
+         5: (1000, 5, 0.5), 6: (1000, 5, 0.9), 7: (1000, 10, 0.5), 8: (1000, 10, 0.9)}
+MODELS = (("nonplanar", "model 1: nonplanar (zigzag)"), ("planar", "model 2: planar equivalent"))
+
+
+def summary(base, keys):
+    txt = subprocess.run(["summary", base] + keys, check=True, capture_output=True, text=True).stdout
+    rows = [l.split() for l in txt.splitlines() if l.strip() and not l.split()[0].isalpha()]
+    cols = list(zip(*[[float(v) for v in r] for r in rows]))
+    return {k: list(c) for k, c in zip(keys, cols)}
+
+
+def initial_oip(prt):
+    with open(prt) as f:
+        for line in f:
+            if line.startswith(":Currently   in place"):
+                return float(line.split(":")[2].split()[2])  # oil total, STB
+    raise RuntimeError(f"{prt}: no field-totals table")
+
+
+def load(n, model):
+    run = os.path.join(OUT, f"case{n}_{model}", "eclipse", "run")
+    base = os.path.join(run, f"CASE{n}_{model.upper()}")
+    if not os.path.exists(base + ".UNSMRY"):
+        return None
+    d = summary(base, ["TIME", "FOPT", "FPR"])
+    oip = initial_oip(base + ".PRT")
+    d["TIME"] = [0.0] + d["TIME"]
+    d["FOPT"] = [0.0] + d["FOPT"]
+    d["FPR"] = [d["FPR"][0]] + d["FPR"]
+    d["RF"] = [100 * v / oip for v in d["FOPT"]]
+    d["OIP"] = oip
+    with open(base + ".PRT", errors="replace") as f:
+        d["shut"] = bool(re.search(r"will be shut", f.read()))
+    return d
+
+
+def main():
+    os.makedirs(FIG, exist_ok=True)
+    rows = []
+    for n, (k, phi, sr) in TABLE.items():
+        fig, (a, b) = plt.subplots(1, 2, figsize=(10, 4))
+        res = {}
+        for model, label in MODELS:
+            d = load(n, model)
+            res[model] = d
+            if d is None:
+                continue
+            yrs = [t / 365.25 for t in d["TIME"]]
+            a.semilogx(yrs[1:], d["RF"][1:], label=label)
+            b.semilogx(yrs[1:], d["FPR"][1:], label=label)
+        a.set(xlabel="time (years, log)", ylabel="oil recovery factor (%)")
+        b.set(xlabel="time (years, log)", ylabel="average reservoir pressure FPR (psia)")
+        for ax in (a, b):
+            ax.grid(alpha=0.3)
+            ax.legend()
+        fig.suptitle(f"Case {n}: k = {k} nD, phi = {phi}%, Shmin/SHmax = {sr} "
+                     "(STAND-IN fractures, not fracsim)", fontsize=10)
+        fig.tight_layout()
+        fig.savefig(os.path.join(FIG, f"case{n}.png"), dpi=90)
+        plt.close(fig)
+        m1, m2 = res["nonplanar"], res["planar"]
+        f = lambda d: "n/a" if d is None else f"{d['RF'][-1]:.2f}"
+        p = lambda d: "n/a" if d is None else f"{d['FPR'][-1]:.0f}"
+        e = lambda d: "n/a" if d is None else f"{np.interp(0.25 * 365.25, d['TIME'], d['RF']):.2f}"
+        trend = "n/a" if m1 is None or m2 is None else ("yes" if m1["RF"][-1] < m2["RF"][-1] else "NO")
+        rows.append(f"| {n} | {k} | {phi} | {sr} | {e(m1)} | {e(m2)} | {f(m1)} | {f(m2)} | {p(m1)} | {p(m2)} | {trend} |")
+    yrs = "?"
+    d = load(1, "planar")
+    if d:
+        yrs = f"{d['TIME'][-1] / 365.25:.1f}"
+    with open(os.path.join(HERE, "RESULTS.md"), "w") as f:
+        f.write("# Chapter 6 study: results (STAND-IN fractures, not fracsim output)\n\n"
+                f"Final values after {yrs} years. RF = FOPT / oil in place at t = 0 (from the PRT; "
+                "the deck has no FOIP). FPR in psia. Written by plot.py; see README.md for the "
+                "set-up and caveats.\n\n"
+                "| case | k (nD) | phi (%) | Shmin/SHmax | RF@3 months model 1 (%) | RF@3 months model 2 (%) | RF model 1 nonplanar (%) | RF model 2 planar (%) "
+                "| FPR model 1 | FPR model 2 | final RF model 1 < model 2? |\n|---|---|---|---|---|---|---|---|---|---|---|\n")
+        f.write("\n".join(rows) + "\n")
+    print("\n".join(rows))
+
+
+if __name__ == "__main__":
+    main()

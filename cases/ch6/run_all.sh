@@ -1,0 +1,28 @@
+#!/usr/bin/env bash
+# Chapter 6 production study: stand-in fractures -> mapper -> OPM Flow -> plots.
+# Usage: cases/ch6/run_all.sh [BUILD_DIR]   (from anywhere; default BUILD_DIR = <repo>/build)
+set -euo pipefail
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
+repo="$(cd "$here/../.." && pwd)"
+build="${1:-$repo/build}"
+mapper="$build/mapper/mapper"
+out="$here/out"
+mkdir -p "$out" "$here/figures"
+/usr/bin/python3 "$here/standin_fractures.py" "$out"
+start=$(date +%s)
+for n in 1 2 3 4 5 6 7 8; do
+  for model in nonplanar planar; do
+    c="case${n}_${model}"
+    name="CASE${n}_${model^^}"
+    rm -rf "$out/$c"
+    "$mapper" run "$here/$c.yaml" --out "$out/$c" >"$out/$c.mapper.log" 2>&1
+    t0=$(date +%s)
+    if flow "$out/$c/eclipse/$name.DATA" "--output-dir=$out/$c/eclipse/run" >"$out/$c.flow.log" 2>&1; then
+      echo "$c: flow ok in $(( $(date +%s) - t0 )) s"
+    else
+      echo "$c: flow FAILED (see $out/$c.flow.log)" >&2
+    fi
+  done
+done
+echo "all runs: $(( $(date +%s) - start )) s"
+/usr/bin/python3 "$here/plot.py"
