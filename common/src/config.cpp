@@ -297,8 +297,7 @@ Parsed parse_value(const KeyDecl& d, const YAML::Node& node, const std::string& 
     case Kind::kQuantity: {
       std::string err;
       auto v = parse_quantity_as(text, d.kind == Kind::kNumber ? dim::kNone : d.dim, &err);
-      if (!v && err.find("not a finite number") != std::string::npos)
-        err += "; " + expectation(d);
+      if (!v && err.find("not a finite number") != std::string::npos) err += "; " + expectation(d);
       if (!v) fail(file, line, key, err);
       check_range(d, *v, text, file, line, key);
       out.num = *v;
@@ -759,7 +758,8 @@ std::pair<int, std::string> unclosed_bracket(const std::string& text) {
   if (stack.empty()) return {0, ""};
   const auto [l, start] = stack.back();
   const std::size_t end = text.find('\n', start);
-  std::string first = text.substr(start, end == std::string::npos ? std::string::npos : end - start);
+  std::string first =
+      text.substr(start, end == std::string::npos ? std::string::npos : end - start);
   const std::size_t colon = first.find(':');
   std::string key = colon == std::string::npos ? "" : trim(first.substr(0, colon));
   if (!key.empty() && key[0] == '-') key = trim(key.substr(1));
