@@ -6,6 +6,7 @@
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
+#include "support/process.hpp"
 
 #include <algorithm>
 #include <filesystem>
@@ -25,51 +26,15 @@ extern char** environ;
 
 namespace fs = std::filesystem;
 
+using fracpipe::test::run_process;
+using fracpipe::test::slurp;
+
 namespace {
 
 const std::string kFracsim = FRACPIPE_BINARY_DIR "/fracsim/fracsim";
 const std::string kScene = FRACPIPE_SOURCE_DIR "/cases/quickstart.yaml";
 const std::string kPython = "/usr/bin/python3";
 constexpr int kSkipStatus = 77;  // the python snippets exit 77 when a module is missing
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-// Runs argv (no shell); stdout to `out_file`, stderr to `err_file`; `env` added. Returns the
-// exit status (-1: not started or killed).
-int run_process(const std::vector<std::string>& argv, const fs::path& out_file,
-                const fs::path& err_file, const std::map<std::string, std::string>& env = {}) {
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
-  posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, out_file.c_str(),
-                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_addopen(&fa, STDERR_FILENO, err_file.c_str(),
-                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  std::vector<std::string> env_strings;
-  for (char** e = environ; *e; ++e) {
-    const std::string kv = *e;
-    if (!env.count(kv.substr(0, kv.find('=')))) env_strings.push_back(kv);
-  }
-  for (const auto& [k, v] : env) env_strings.push_back(k + "=" + v);
-  std::vector<char*> envp, args;
-  for (auto& s : env_strings) envp.push_back(s.data());
-  envp.push_back(nullptr);
-  std::vector<std::string> argv_copy = argv;
-  for (auto& s : argv_copy) args.push_back(s.data());
-  args.push_back(nullptr);
-  pid_t pid = 0;
-  const int rc = posix_spawn(&pid, args[0], &fa, nullptr, args.data(), envp.data());
-  posix_spawn_file_actions_destroy(&fa);
-  if (rc != 0) return -1;
-  int status = 0;
-  if (waitpid(pid, &status, 0) != pid) return -1;
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
 
 struct PyResult {
   int status = -1;

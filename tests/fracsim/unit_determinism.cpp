@@ -4,6 +4,7 @@
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
+#include "support/process.hpp"
 
 #include <algorithm>
 #include <cstring>
@@ -23,6 +24,9 @@
 extern char** environ;
 
 namespace fs = std::filesystem;
+
+using fracpipe::test::run_process;
+using fracpipe::test::slurp;
 
 namespace {
 
@@ -44,44 +48,6 @@ std::string scene_text(long seed) {
          "cracks:\n"
          "  - {center: [4 m, 4 m], length: 2 m, angle: 90 deg, pressure: 25 MPa}\n"
          "load: {steps: 4}\n";
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-// Runs argv (no shell), stdout and stderr to one file, `env` added. Returns the exit status
-// (-1: not started or killed).
-int run_process(const std::vector<std::string>& argv, const fs::path& log_file,
-                const std::map<std::string, std::string>& env) {
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
-  posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, log_file.c_str(),
-                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_adddup2(&fa, STDOUT_FILENO, STDERR_FILENO);
-  std::vector<std::string> env_strings;
-  for (char** e = environ; *e; ++e) {
-    const std::string kv = *e;
-    if (!env.count(kv.substr(0, kv.find('=')))) env_strings.push_back(kv);
-  }
-  for (const auto& [k, v] : env) env_strings.push_back(k + "=" + v);
-  std::vector<char*> envp, args;
-  for (auto& s : env_strings) envp.push_back(s.data());
-  envp.push_back(nullptr);
-  std::vector<std::string> argv_copy = argv;
-  for (auto& s : argv_copy) args.push_back(s.data());
-  args.push_back(nullptr);
-  pid_t pid = 0;
-  const int rc = posix_spawn(&pid, args[0], &fa, nullptr, args.data(), envp.data());
-  posix_spawn_file_actions_destroy(&fa);
-  if (rc != 0) return -1;
-  int status = 0;
-  if (waitpid(pid, &status, 0) != pid) return -1;
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
 // Every dataset below `group`, recursively (full paths).
@@ -129,7 +95,7 @@ class Determinism : public ::testing::Test {
   fs::path run(const std::string& name, const fs::path& scene) {
     const fs::path out = dir_ / name;
     const int rc = run_process({kFracsim, "run", scene.string(), "--out", out.string(), "--quiet"},
-                               dir_ / (name + ".log"),
+                               dir_ / (name + ".log"), dir_ / (name + ".log"),
                                {{"FRACPIPE_CACHE", (dir_ / (name + "-cache")).string()}});
     EXPECT_EQ(rc, 0) << slurp(dir_ / (name + ".log"));
     return out;
