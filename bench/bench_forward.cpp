@@ -29,6 +29,7 @@
 #include <vector>
 
 #include "common/fs.hpp"
+#include "common/process.hpp"
 #include "flow/builtin.hpp"
 #include "flow/grid.hpp"
 #include "flow/openfoam.hpp"
@@ -198,8 +199,8 @@ int main(int argc, char** argv) {
     const std::string dir = temp_dir("launch");
     for (int r = 0; r < 3; ++r) {
       auto t0 = Clock::now();
-      flow::run_program({solver, "-help"}, dir + "/log.help",
-                        {{"WM_PROJECT_DIR", foam::project_dir()}});
+      common::run_program({solver, "-help"}, dir + "/log.help",
+                          {{"WM_PROJECT_DIR", foam::project_dir()}});
       const double help = since(t0);
       foam::Case c;
       c.grid = flow::Grid::uniform(1, 1, 1, 10, 10, 5, 1e-13, 0.2);

@@ -7,6 +7,7 @@ add_library(common
   src/log.cpp
   src/summary.cpp
   src/fs.cpp
+  src/process.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/version.cpp)
 target_include_directories(common PUBLIC include)
 target_link_libraries(common PUBLIC yaml-cpp Eigen3::Eigen ${HDF5_C_LIBRARIES} spdlog::spdlog

@@ -5,7 +5,7 @@
 #include <opm/io/eclipse/ESmry.hpp>
 
 #include "common/error.hpp"
-#include "flow/openfoam.hpp"  // run_program
+#include "common/process.hpp"
 
 namespace fs = std::filesystem;
 
@@ -25,7 +25,7 @@ FlowRun run_flow(const std::string& deck, const std::string& output_dir,
   std::vector<std::string> argv{executable, deck, "--output-dir=" + output_dir};
   argv.insert(argv.end(), extra_args.begin(), extra_args.end());
   const auto t0 = std::chrono::steady_clock::now();
-  const int status = run_program(argv, run.log);
+  const int status = common::run_program(argv, run.log);
   run.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (status != 0)
     throw common::RunError("OPM Flow failed on " + deck + " (exit status " +

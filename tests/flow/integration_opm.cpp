@@ -18,7 +18,7 @@
 
 #include "common/error.hpp"
 #include "common/fs.hpp"
-#include "flow/openfoam.hpp"  // run_program
+#include "common/process.hpp"
 #include "flow/opm.hpp"
 
 namespace fs = std::filesystem;
@@ -64,7 +64,7 @@ std::vector<double> summary_tool(const std::string& summary, const std::string& 
   if (report) argv.push_back("-r");
   argv.push_back(summary);
   argv.push_back(key);
-  const int status = flow::run_program(argv, out);
+  const int status = common::run_program(argv, out);
   if (status != 0) throw std::runtime_error("summary failed: " + common::read_file(out));
   std::istringstream in(common::read_file(out));
   std::string header;
@@ -94,7 +94,7 @@ void expect_same_series(const flow::opm::Summary& s, const std::string& key,
 bool have_flow() {
   const std::string log = (fs::temp_directory_path() / "fracpipe-which-flow.log").string();
   try {
-    return flow::run_program({"flow", "--help"}, log) == 0;
+    return common::run_program({"flow", "--help"}, log) == 0;
   } catch (const common::RunError&) {
     return false;
   }

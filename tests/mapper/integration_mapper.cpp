@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "common/process.hpp"
 #include "flow/grid.hpp"
 #include "flow/openfoam.hpp"
 #include "flow/opm.hpp"
@@ -26,7 +27,7 @@ class MapperPipeline : public ::testing::Test {
     fs::create_directories(dir_);
     const fs::path fracsim = kBin / "fracsim" / "fracsim";
     ASSERT_TRUE(fs::exists(fracsim)) << fracsim << " not built";
-    ASSERT_EQ(flow::run_program(
+    ASSERT_EQ(common::run_program(
                   {fracsim.string(), "run", (kSrc / "cases" / "injection_small.yaml").string(),
                    "--out", (dir_ / "fs").string(), "--quiet"},
                   (dir_ / "fracsim.log").string()),
@@ -38,7 +39,7 @@ class MapperPipeline : public ::testing::Test {
            "matrix: {permeability: 100 nD, kz_ratio: 0.1, porosity: 0.1}\n"
            "output: {openfoam: true, eclipse: true, case_name: SMALL}\n"
            "schedule: {steps: 4, step: 10 d}\n";
-    status_ = flow::run_program({(kBin / "mapper" / "mapper").string(), "run",
+    status_ = common::run_program({(kBin / "mapper" / "mapper").string(), "run",
                                  (dir_ / "map.yaml").string(), "--out", (dir_ / "out").string()},
                                 (dir_ / "mapper.log").string());
   }
@@ -88,7 +89,7 @@ TEST_F(MapperPipeline, OpenFoamCasePassesCheckMesh) {
 TEST_F(MapperPipeline, BadInputExitsTwoWritingNothing) {
   std::ofstream(dir_ / "bad.yaml") << "fractures: {file: fs/result.h5}\n"
                                       "grid: {nx: 30, ny: 30, extent: [1 m, 1 m]}\n";
-  EXPECT_EQ(flow::run_program({(kBin / "mapper" / "mapper").string(), "run",
+  EXPECT_EQ(common::run_program({(kBin / "mapper" / "mapper").string(), "run",
                                (dir_ / "bad.yaml").string(), "--out", (dir_ / "bad").string()},
                               (dir_ / "bad.log").string()),
             2);
