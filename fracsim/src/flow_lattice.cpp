@@ -343,13 +343,40 @@ FlowSolver::FlowSolver(const FlowLattice& lattice, const FlowSolverOptions& opti
   p_.assign(n, 0.0);
   q_.assign(n, 0.0);
   fixed_.assign(n, 0);
+  group_.assign(n, -1);
   vfrac_ref_.resize(n);
   for (int k = 0; k < n; ++k) vfrac_ref_[k] = lattice.fracture_volume(k);
 }
 
 FlowSolver::~FlowSolver() = default;
 
+int FlowSolver::link_pores(const std::vector<int>& pores) {
+  if (pores.empty()) throw std::invalid_argument("link_pores: no pores");
+  const int g = groups_++;
+  for (int k : pores) {
+    if (k < 0 || k >= lat_->pores()) throw std::invalid_argument("link_pores: no such pore");
+    if (fixed_[k]) throw std::invalid_argument("link_pores: a fixed pore cannot be linked");
+    if (group_[k] >= 0) throw std::invalid_argument("link_pores: pore already linked");
+    group_[k] = g;
+  }
+  need_analysis_ = true;
+  return g;
+}
+
+void FlowSolver::unlink_group(int g) {
+  for (int& v : group_)
+    if (v == g) v = -1, need_analysis_ = true;
+}
+
+std::vector<int> FlowSolver::group_pores(int g) const {
+  std::vector<int> out;
+  for (int k = 0; k < lat_->pores(); ++k)
+    if (group_[k] == g) out.push_back(k);
+  return out;
+}
+
 void FlowSolver::fix_pressure(int pore, double p) {
+  if (group_[pore] >= 0) throw std::invalid_argument("fix_pressure: the pore is linked");
   if (!fixed_[pore]) need_analysis_ = true;
   fixed_[pore] = 1;
   p_[pore] = p;
@@ -394,12 +421,30 @@ void FlowSolver::analyse() {
   const FlowLattice& L = *lat_;
   free_index_.assign(L.pores(), -1);
   free_pores_.clear();
+  // One unknown per free pore, except that the pores of a group share one (numbered at
+  // the group's first pore). Their pressures are made equal first, at the storage-weighted
+  // mean, which keeps sum S p (the compressed volume).
+  std::vector<int> group_unknown(groups_, -1);
+  std::vector<double> sp(groups_, 0.0), s(groups_, 0.0);
   for (int k = 0; k < L.pores(); ++k)
-    if (!fixed_[k]) {
-      free_index_[k] = static_cast<int>(free_pores_.size());
-      free_pores_.push_back(k);
+    if (group_[k] >= 0) {
+      sp[group_[k]] += L.storage(k) * p_[k];
+      s[group_[k]] += L.storage(k);
     }
-  const int n = static_cast<int>(free_pores_.size());
+  unknowns_ = 0;
+  for (int k = 0; k < L.pores(); ++k) {
+    if (fixed_[k]) continue;
+    free_pores_.push_back(k);
+    const int g = group_[k];
+    if (g < 0) {
+      free_index_[k] = unknowns_++;
+      continue;
+    }
+    if (group_unknown[g] < 0) group_unknown[g] = unknowns_++;
+    free_index_[k] = group_unknown[g];
+    if (s[g] > 0) p_[k] = sp[g] / s[g];
+  }
+  const int n = unknowns_;
   Chol& C = *chol_;
   if (C.L) cholmod_free_factor(&C.L, &C.c);
   if (C.Lsym) cholmod_free_factor(&C.Lsym, &C.c);
@@ -414,13 +459,15 @@ void FlowSolver::analyse() {
   for (int j = 0; j < n; ++j) col[j].emplace_back(j, -1);
   for (int t = 0; t < L.throats(); ++t) {
     const int a = free_index_[L.throat(t).a], b = free_index_[L.throat(t).b];
-    if (a < 0 || b < 0) continue;
+    if (a < 0 || b < 0 || a == b) continue;
     col[std::max(a, b)].emplace_back(std::min(a, b), t);
   }
+  // Two throats may join the same pair of unknowns (a pore beside two pores of a group):
+  // they share one entry.
   std::size_t nnz = 0;
   for (auto& c : col) {
     std::sort(c.begin(), c.end());
-    nnz += c.size();
+    for (std::size_t k = 0; k < c.size(); ++k) nnz += k == 0 || c[k].first != c[k - 1].first;
   }
   C.A = cholmod_allocate_sparse(n, n, nnz, 1, 1, 1, CHOLMOD_REAL, &C.c);
   int* Ap = static_cast<int*>(C.A->p);
@@ -430,7 +477,12 @@ void FlowSolver::analyse() {
   std::size_t pos = 0;
   for (int j = 0; j < n; ++j) {
     Ap[j] = static_cast<int>(pos);
-    for (const auto& [row, t] : col[j]) {
+    for (std::size_t k = 0; k < col[j].size(); ++k) {
+      const auto [row, t] = col[j][k];
+      if (k > 0 && row == col[j][k - 1].first) {
+        C.throat_pos[t] = static_cast<int>(pos - 1);
+        continue;
+      }
       Ai[pos] = row;
       if (t >= 0) C.throat_pos[t] = static_cast<int>(pos);
       if (t < 0) C.diag_pos[j] = static_cast<int>(pos);
@@ -449,23 +501,24 @@ void FlowSolver::analyse() {
 void FlowSolver::factorize(double dt_inv) {
   const FlowLattice& L = *lat_;
   Chol& C = *chol_;
-  const int n = static_cast<int>(free_pores_.size());
+  const int n = unknowns_;
   double* Ax = static_cast<double*>(C.A->x);
   const int* Ap = static_cast<const int*>(C.A->p);
   std::fill_n(Ax, Ap[n], 0.0);
   factored_g_.resize(L.throats() + L.pores());
-  for (int j = 0; j < n; ++j) {
-    factored_g_[L.throats() + free_pores_[j]] = L.storage(free_pores_[j]);
-    Ax[C.diag_pos[j]] = dt_inv * L.storage(free_pores_[j]);
+  for (int k : free_pores_) {
+    factored_g_[L.throats() + k] = L.storage(k);
+    Ax[C.diag_pos[free_index_[k]]] += dt_inv * L.storage(k);
   }
   for (int t = 0; t < L.throats(); ++t) {
     const Throat& th = L.throat(t);
     const double g = L.conductance(t);
     factored_g_[t] = g;
     const int a = free_index_[th.a], b = free_index_[th.b];
+    if (a >= 0 && a == b) continue;  // inside a group: no flux between equal pressures
     if (a >= 0) Ax[C.diag_pos[a]] += g;
     if (b >= 0) Ax[C.diag_pos[b]] += g;
-    if (a >= 0 && b >= 0) Ax[C.throat_pos[t]] = -g;
+    if (a >= 0 && b >= 0) Ax[C.throat_pos[t]] -= g;
   }
   const auto t0 = std::chrono::steady_clock::now();
   if (C.L) cholmod_free_factor(&C.L, &C.c);
@@ -514,7 +567,7 @@ int FlowSolver::update_factor(double dt_inv) {
     const Throat& th = L.throat(t);
     const int a = free_index_[th.a], b = free_index_[th.b];
     changes.emplace_back(t, g);
-    if (a < 0 && b < 0) continue;
+    if ((a < 0 && b < 0) || a == b) continue;
     add(a >= 0 ? a : b, a >= 0 ? b : -1, g - factored_g_[t]);
   }
   for (int k : free_pores_) {
@@ -529,7 +582,7 @@ int FlowSolver::update_factor(double dt_inv) {
                                   : cols * seconds_per_update_ > 0.5 * seconds_per_factor_)
     return -1;
   const auto t0 = std::chrono::steady_clock::now();
-  const std::size_t n = free_pores_.size();
+  const std::size_t n = unknowns_;
   for (int pass = 0; pass < 2; ++pass) {
     const auto& cols = pass == 0 ? up : down;
     if (cols.empty()) continue;
@@ -566,17 +619,17 @@ int FlowSolver::update_factor(double dt_inv) {
 // fracture filling - net outflow. dt = 0 means steady.
 void FlowSolver::residual(double dt, const std::vector<double>& p, std::vector<double>& r) const {
   const FlowLattice& L = *lat_;
-  r.assign(free_pores_.size(), 0.0);
-  for (std::size_t j = 0; j < free_pores_.size(); ++j) {
-    const int k = free_pores_[j];
-    r[j] = q_[k];
+  r.assign(unknowns_, 0.0);
+  for (int k : free_pores_) {
+    const int j = free_index_[k];
+    r[j] += q_[k];
     if (dt > 0)
       r[j] -= (L.storage(k) * (p[k] - p_[k]) + (L.fracture_volume(k) - vfrac_ref_[k])) / dt;
   }
   for (int t = 0; t < L.throats(); ++t) {
     const Throat& th = L.throat(t);
     const int a = free_index_[th.a], b = free_index_[th.b];
-    if (a < 0 && b < 0) continue;
+    if ((a < 0 && b < 0) || a == b) continue;
     const double f = L.conductance(t) * (p[th.a] - p[th.b]);
     if (a >= 0) r[a] -= f;
     if (b >= 0) r[b] += f;
@@ -605,6 +658,9 @@ StepStats FlowSolver::steady() {
       const int o = L.throat(t).a == k ? L.throat(t).b : L.throat(t).a;
       if (!seen[o]) seen[o] = 1, stack.push_back(o);
     }
+    if (group_[k] >= 0)
+      for (int o : group_pores(group_[k]))
+        if (!seen[o]) seen[o] = 1, stack.push_back(o);
   }
   const long cut_off = std::count(seen.begin(), seen.end(), 0);
   if (cut_off > 0)
@@ -618,7 +674,7 @@ StepStats FlowSolver::solve(double dt) {
   StepStats st;
   if (need_analysis_) analyse();
   const double dt_inv = dt > 0 ? 1 / dt : 0.0;
-  const int n = static_cast<int>(free_pores_.size());
+  const int n = unknowns_;
   std::vector<double> p = p_;  // fixed pores already hold their new values
   if (n > 0) {
     if (factored_dt_inv_ != dt_inv) {
@@ -657,7 +713,7 @@ StepStats FlowSolver::solve(double dt) {
       cholmod_dense* X = cholmod_solve(CHOLMOD_A, C.L, B, &C.c);
       if (!X) throw common::RunError("CHOLMOD solve of the flow matrix failed");
       const double* xx = static_cast<const double*>(X->x);
-      for (int j = 0; j < n; ++j) p[free_pores_[j]] += xx[j];
+      for (int k : free_pores_) p[k] += xx[free_index_[k]];
       cholmod_free_dense(&X, &C.c);
     }
     cholmod_free_dense(&B, &C.c);

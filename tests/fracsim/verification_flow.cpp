@@ -333,3 +333,50 @@ TEST(FlowVerification, MassBalanceWithExtremeContrast) {
   EXPECT_LT(tot.relative_error(), fracpipe::tol::kMassBalance);
   EXPECT_GT(tot.fracture, 0.0);
 }
+
+// (g) Linked pores (a wellbore feeding several perforations) are one unknown: the same
+// as joining them by throats of (almost) infinite conductance. Left strip linked and fed
+// by one source, right strip fixed: the steady pressures agree with a lattice whose strip
+// throats are open 1 cm cracks (b^3 h / (12 mu L) ~ 2e-4 against the matrix's k h / mu =
+// 1e-12: the reference itself keeps a small pressure drop along the strip; with 1 mm cracks
+// the difference was 6e-6, ten times larger), the strip shares one pressure, and transient
+// steps keep the balance.
+TEST(FlowVerification, LinkedPoresActAsOneUnknown) {
+  const Packing p = packing(40, 20, 8);
+  FlowParams fp;
+  fp.permeability = 1e-15;
+  FlowLattice L(p, fp), Lref(p, fp);
+  std::vector<int> strip;
+  for (int k = 0; k < L.pores(); ++k)
+    if (L.pore(k).cx < 3) strip.push_back(k);
+  ASSERT_GT(strip.size(), 10u);
+  const std::set<int> in(strip.begin(), strip.end());
+  for (int t = 0; t < Lref.throats(); ++t)
+    if (in.count(Lref.throat(t).a) && in.count(Lref.throat(t).b)) Lref.set_aperture(t, 1e-2);
+  auto setup = [&](const FlowLattice& lat, FlowSolver& s) {
+    for (int k = 0; k < lat.pores(); ++k)
+      if (lat.pore(k).cx > 37) s.fix_pressure(k, 0.0);
+    s.set_injection(strip[strip.size() / 2], 1e-6);
+  };
+  FlowSolver s(L), sref(Lref);
+  setup(L, s);
+  setup(Lref, sref);
+  s.link_pores(strip);
+  const StepStats st = s.steady();
+  sref.steady();
+  double pmax = 0, diff = 0, spread = 0;
+  for (int k = 0; k < L.pores(); ++k) {
+    pmax = std::max(pmax, std::abs(sref.pressure()[k]));
+    diff = std::max(diff, std::abs(s.pressure()[k] - sref.pressure()[k]));
+  }
+  for (int k : strip) spread = std::max(spread, std::abs(s.pressure()[k] - s.pressure()[strip[0]]));
+  double worst = st.balance.relative_error();
+  for (int n = 0; n < 20; ++n) worst = std::max(worst, s.step(10.0).balance.relative_error());
+  std::printf(
+      "linked: %zu pores as one unknown; max |p - p_ref| / max p = %.2e; spread in the group "
+      "%.2e Pa; worst balance %.2e\n",
+      strip.size(), diff / pmax, spread, worst);
+  EXPECT_LT(diff / pmax, 1e-7);  // measured 6e-9; 6e-6 with 1 mm reference cracks
+  EXPECT_LE(spread, 1e-12 * pmax);
+  EXPECT_LT(worst, fracpipe::tol::kMassBalance);
+}

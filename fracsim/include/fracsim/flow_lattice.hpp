@@ -188,6 +188,15 @@ class FlowSolver {
   void fix_pressure(int pore, double p);
   void release_pressure(int pore);
   bool is_fixed(int pore) const { return fixed_[pore] != 0; }
+  // Links pores into one pressure unknown (a wellbore and the perforation pores it feeds:
+  // no pressure drop between them, DESIGN 3.5); returns the group's id. At the next step
+  // their pressures are first made equal at the storage-weighted mean. A source on any of
+  // them feeds the group; how it splits between the pores' fractures comes out of the
+  // solve. Changing groups redoes the symbolic analysis. Fixed pores cannot be linked.
+  int link_pores(const std::vector<int>& pores);
+  void unlink_group(int group);
+  std::vector<int> group_pores(int group) const;
+  int group_of(int pore) const { return group_[pore]; }
   // Point source at a pore (m^3/s, positive = injection); replaces the previous rate.
   void set_injection(int pore, double rate);
   void clear_injections();
@@ -219,7 +228,10 @@ class FlowSolver {
   FlowSolverOptions opt_;
   std::vector<double> p_, q_, vfrac_ref_;
   std::vector<char> fixed_;
-  std::vector<int> free_index_, free_pores_;
+  std::vector<int> group_;  // per pore, -1 when not linked
+  int groups_ = 0;
+  int unknowns_ = 0;
+  std::vector<int> free_index_, free_pores_;  // pore -> unknown (-1 fixed); all free pores
   std::unique_ptr<Chol> chol_;
   bool need_analysis_ = true;
   double factored_dt_inv_ = -1;
