@@ -1,0 +1,1 @@
+fracpipe_stage_tests(assim assim_lib)
