@@ -123,6 +123,101 @@ flow::Grid matrix_grid(const GridSpec& g, const Matrix& m) {
   return grid;
 }
 
+namespace {
+
+// One piece of a segment inside a cell, for the per-cell combination (mapping.hpp).
+struct CellPiece {
+  double xa, ya, xb, yb;  // end points (m)
+  double tx, ty;          // unit tangent of the segment
+  double conductivity;    // C of the segment (m^3)
+};
+
+// Conductance of one direction cluster of pieces: series along the cluster's axis e,
+// parallel across it. Each piece covers the interval of its projection on e and carries
+// C |t.e| per unit projected length there; over the covered range the resistance is
+// integral ds / sum(C |t.e|); G = a S / R with S the covered projected length and
+// a = |e_x| + |e_y| the path-length correction of a staircase along e (1 without it).
+double cluster_conductance(const std::vector<const CellPiece*>& ps, double xc, double yc,
+                           bool path_correction, double eps) {
+  if (ps.empty()) return 0;
+  double txx = 0, txy = 0, tyy = 0;
+  for (const CellPiece* p : ps) {
+    const double w = std::hypot(p->xb - p->xa, p->yb - p->ya) + eps;
+    txx += w * p->tx * p->tx;
+    txy += w * p->tx * p->ty;
+    tyy += w * p->ty * p->ty;
+  }
+  const double phi = 0.5 * std::atan2(2 * txy, txx - tyy);
+  const double ex = std::cos(phi), ey = std::sin(phi);
+  struct Interval {
+    double lo, hi, c;
+  };
+  std::vector<Interval> iv;
+  std::vector<double> cuts;
+  // Pieces of positive length first; only when there are none (a zero-length corner
+  // piece: the staircase steps through the corner cell) give them a tiny extent, so the
+  // cell gets the segment's own a C.
+  for (const double extend : {0.0, eps}) {
+    for (const CellPiece* p : ps) {
+      const double ct = std::abs(p->tx * ex + p->ty * ey);
+      const double sa = (p->xa - xc) * ex + (p->ya - yc) * ey;
+      const double sb = (p->xb - xc) * ex + (p->yb - yc) * ey;
+      const double lo = std::min(sa, sb), hi = std::max(std::max(sa, sb), lo + extend * ct);
+      if (!(hi > lo)) continue;
+      iv.push_back({lo, hi, p->conductivity * ct});
+      cuts.push_back(lo);
+      cuts.push_back(hi);
+    }
+    if (!iv.empty()) break;
+  }
+  if (iv.empty()) return 0;
+  std::sort(cuts.begin(), cuts.end());
+  cuts.erase(std::unique(cuts.begin(), cuts.end()), cuts.end());
+  double S = 0, R = 0;
+  for (std::size_t m = 0; m + 1 < cuts.size(); ++m) {
+    const double a = cuts[m], b = cuts[m + 1];
+    if (!(b > a)) continue;
+    double c = 0;
+    bool covered = false;
+    for (const Interval& q : iv)
+      if (q.lo <= a && q.hi >= b) {
+        c += q.c;
+        covered = true;
+      }
+    if (!covered) continue;  // a gap between pieces that do not quite meet: not charged
+    S += b - a;
+    if (!(c > 0)) return 0;  // a blocked piece (C = 0) spans this part: no conductance
+    R += (b - a) / c;
+  }
+  if (!(S > 0) || !(R > 0)) return 0;
+  const double a = path_correction ? std::abs(ex) + std::abs(ey) : 1.0;
+  return a * S / R;
+}
+
+double cell_conductance(const std::vector<CellPiece>& pieces, double xc, double yc,
+                        bool path_correction, double eps) {
+  // Two direction clusters: pieces within 60 degrees of the principal axis of all pieces,
+  // and the rest (a crossing fracture); the clusters add in parallel.
+  std::vector<const CellPiece*> all;
+  for (const CellPiece& p : pieces) all.push_back(&p);
+  double txx = 0, txy = 0, tyy = 0;
+  for (const CellPiece* p : all) {
+    const double w = std::hypot(p->xb - p->xa, p->yb - p->ya) + eps;
+    txx += w * p->tx * p->tx;
+    txy += w * p->tx * p->ty;
+    tyy += w * p->ty * p->ty;
+  }
+  const double phi = 0.5 * std::atan2(2 * txy, txx - tyy);
+  const double ex = std::cos(phi), ey = std::sin(phi);
+  std::vector<const CellPiece*> along, across;
+  for (const CellPiece* p : all)
+    (std::abs(p->tx * ex + p->ty * ey) >= 0.5 ? along : across).push_back(p);
+  return cluster_conductance(along, xc, yc, path_correction, eps) +
+         cluster_conductance(across, xc, yc, path_correction, eps);
+}
+
+}  // namespace
+
 MapResult map_zigzag(const std::vector<Segment>& segments, const GridSpec& g, const Matrix& m,
                      const MapOptions& o) {
   check_inside(segments, g);
@@ -130,25 +225,26 @@ MapResult map_zigzag(const std::vector<Segment>& segments, const GridSpec& g, co
   res.grid = matrix_grid(g, m);
   res.mapped = segments;
   const int ncol = g.nx * g.ny;
-  // Per column (i, j) of the plan: length-weighted sums over the pieces in it.
-  std::vector<double> wsum(ncol, 0), csum(ncol, 0), vsum(ncol, 0), zsum(ncol, 0);
+  // Per column (i, j) of the plan: the pieces in it (for the conductance), open volume
+  // b l and vertical conductance C l.
+  std::vector<std::vector<CellPiece>> in_col(ncol);
+  std::vector<double> vsum(ncol, 0), zsum(ncol, 0);
   std::vector<char> hit(ncol, 0);
-  // A zero-length corner piece still joins the staircase; give it a tiny weight so the
-  // weighted mean is defined there.
   const double eps = 1e-9 * std::min(g.dx, g.dy);
   std::vector<std::vector<Piece>> pieces(segments.size());
   for (std::size_t s = 0; s < segments.size(); ++s) {
     const Segment& seg = segments[s];
     const double L = seg.length();
     if (!(L > 0)) continue;
-    const double a =
-        o.path_correction ? (std::abs(seg.x1 - seg.x0) + std::abs(seg.y1 - seg.y0)) / L : 1.0;
+    const double tx = (seg.x1 - seg.x0) / L, ty = (seg.y1 - seg.y0) / L;
     pieces[s] = rasterise(seg, g);
+    double along = 0;
     for (const Piece& p : pieces[s]) {
       const int c = p.i + g.nx * p.j;
-      const double w = p.length + eps;
-      wsum[c] += w;
-      csum[c] += w * a * seg.conductivity;
+      const double a0 = along, a1 = std::min(L, along + p.length);
+      along = a1;
+      in_col[c].push_back({seg.x0 + a0 * tx, seg.y0 + a0 * ty, seg.x0 + a1 * tx, seg.y0 + a1 * ty,
+                           tx, ty, seg.conductivity});
       vsum[c] += seg.aperture * p.length;
       zsum[c] += seg.conductivity * p.length;
       hit[c] = 1;
@@ -169,7 +265,10 @@ MapResult map_zigzag(const std::vector<Segment>& segments, const GridSpec& g, co
   std::vector<double> gcell(ncol, 0);  // in-plane conductivity of the column per unit height
   for (int c = 0; c < ncol; ++c) {
     if (!hit[c]) continue;
-    gcell[c] = csum[c] / wsum[c] * fh;
+    const int i = c % g.nx, j = c / g.nx;
+    gcell[c] = cell_conductance(in_col[c], g.x0 + (i + 0.5) * g.dx, g.y0 + (j + 0.5) * g.dy,
+                                o.path_correction, eps) *
+               fh;
     for (int k : layers) {
       const int cell = c + ncol * k;
       grid.kx[cell] += gcell[c] / g.dy;
@@ -195,8 +294,15 @@ MapResult map_zigzag(const std::vector<Segment>& segments, const GridSpec& g, co
     const double a = (std::abs(seg.x1 - seg.x0) + std::abs(seg.y1 - seg.y0)) / L;
     const double re = L / (seg.conductivity * H);
     double rm = 0;
-    for (const Piece& p : pieces[s])
-      rm += p.length * a / (gcell[p.i + g.nx * p.j] * layers.size() * g.dz);
+    bool through_blocked = false;
+    for (const Piece& p : pieces[s]) {
+      const double gc = gcell[p.i + g.nx * p.j];
+      if (gc > 0)
+        rm += p.length * a / (gc * layers.size() * g.dz);
+      else
+        through_blocked = true;  // shares a cell with a blocked (C = 0) segment
+    }
+    if (through_blocked) continue;
     r_exact += re;
     r_mapped += rm;
     res.transmissibility_error_max =

@@ -17,10 +17,28 @@
 // of a straight run only touches matrix across its other faces, which the harmonic
 // two-point average makes negligible for a permeable-fracture / tight-matrix contrast.
 //
-// Several segments in one cell (fracsim writes one short segment per broken bond) share
-// the cell's conductivity as their length-weighted mean: a straight fracture cut into
-// pieces maps exactly as the whole. Two distinct fractures crossing one cell get the mean,
-// not the sum (an underestimate local to that cell).
+// Several segments in one cell (fracsim writes one short segment per broken bond) are
+// combined per cell, series along the fracture and parallel across it, with no need to
+// know which segments form one fracture (fracsim's face segments do not share end
+// points). The pieces of the cell are split into two direction clusters: those within 60
+// degrees of the principal axis of the cell's pieces (tensor sum l t t^T), and the rest (a
+// fracture crossing at a large angle). In a cluster with axis e, each piece covers the
+// interval of its projection on e and carries C |t.e| per unit projected length there;
+// over the covered range R = integral ds / sum(C |t.e|) (pieces one after another add in
+// series, overlapping ones in parallel) and the cluster's conductance is
+//   G = (|e_x| + |e_y|) S / R,   S = the covered projected length,
+// i.e. the path-length correction of a staircase along e times the harmonic (series)
+// conductivity. The two clusters add in parallel. So: a straight fracture cut into pieces
+// maps exactly as the whole (G = a C); a pinch shorter than a cell keeps its resistance in
+// that cell; a fracture that wiggles inside a cell gets the correction of its mean
+// direction, not of its segments, and the resistance of its longer path; two fractures in
+// one cell (parallel or crossing) add, C1 + C2. The kx = ky = G / w assignment makes a
+// crossing cell's extra conductivity available in both directions (a local overestimate
+// of one cell). Remaining error: a cell the staircase passes through is charged
+// (transit length) / G, and a cell where the fracture only clips a corner has a transit
+// length larger than a S; averaged along a fracture this cancels, but a pinch that falls
+// in such a cell is over-charged (tests/mapper/verification_zigzag.cpp, curved fracture:
+// -4.6% with a pinch at 1 m cells, 0.08% without it).
 //
 // Vertical direction: kz = C l / (dx dy), l the fracture length in the cell (flow along the
 // fracture plane, no staircase). Pore volume: the open volume b l h of each piece goes to
