@@ -1,0 +1,166 @@
+// Throughput of the local queue on CPU-bound jobs: width 1 against width 2 in one run,
+// parallel efficiency = T(width 1) / (2 T(width 2)). Prints the numbers (recorded in
+// docs/assim-queue.md with machine and command).
+//
+// The jobs are awk loops (pure CPU, no I/O, a few MB of memory), calibrated to about
+// 0.4 s of CPU each. Each width is measured twice, interleaved (1, 2, 1, 2) so that
+// a change in the machine's load hits both, and the fastest run of each counts.
+//
+// Two assertions, for two different things:
+//  - occupancy: the fraction of width x wall time during which the pool had a job
+//    running, from the jobs' own start/end stamps. It is the queue's own overhead
+//    (spawn, reap, polling) and does not depend on how busy the cores are: >= 0.9.
+//  - parallel efficiency: the goal is >= 90 % (DESIGN 7, issue 5) and the measured value
+//    is recorded in the docs; the assertion is a lenient floor of 0.6 because this test
+//    runs on a 2-core machine shared with other developers' builds and tests. A value
+//    below 0.6 (0.5 = no speed-up at all) means the pool did not run jobs side by side.
+//    When the machine is so busy that the width-2 jobs got less than 80 % of each core
+//    (children's CPU time / (2 x wall)), wall time measures the load and not the pool:
+//    the floor is then not asserted and the test says so (the occupancy still is).
+#include <gtest/gtest.h>
+#include <sys/resource.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "assim/queue.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr int kJobs = 6;
+constexpr int kRounds = 2;
+constexpr double kJobSeconds = 0.4;  // CPU seconds per job
+// The efficiency floor is only meaningful when the jobs had the cores: asserted when the
+// width-2 jobs got at least this share of each core.
+constexpr double kIdleShare = 0.8;
+constexpr double kOccupancyFloor = 0.9;
+constexpr double kEfficiencyFloor = 0.6;  // lenient: shared machine, see above
+
+std::string slurp(const fs::path& p) {
+  std::ifstream f(p);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+double now_s() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+double children_cpu_s() {
+  rusage ru{};
+  getrusage(RUSAGE_CHILDREN, &ru);
+  return ru.ru_utime.tv_sec + ru.ru_stime.tv_sec +
+         1e-6 * (ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
+}
+
+struct PoolRun {
+  double wall = 0, occupancy = 0, cpu = 0;
+};
+
+class Throughput : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("fracpipe-queue-throughput-" + std::to_string(::getpid()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    script_ = dir_ / "burn.sh";
+    std::ofstream(script_)
+        << "#!/bin/sh\n"
+           "date +%s.%N > start\n"
+           "awk -v n=\"$1\" 'BEGIN { s = 0; for (i = 0; i < n; i++) s += i * 0.5; "
+           "print s }'\n"
+           "date +%s.%N > end\n";
+  }
+  void TearDown() override {
+    if (!HasFailure()) fs::remove_all(dir_);
+  }
+
+  PoolRun run(int width, long n, int round) {
+    std::vector<assim::Job> jobs;
+    for (int i = 0; i < kJobs; ++i) {
+      assim::Job j;
+      j.name = "w" + std::to_string(width) + "-r" + std::to_string(round) + "-" + std::to_string(i);
+      j.argv = {"sh", script_.string(), std::to_string(n)};
+      j.workdir = (dir_ / j.name).string();
+      jobs.push_back(j);
+    }
+    assim::QueueOptions o;
+    o.width = width;
+    o.retries = 0;
+    const double cpu0 = children_cpu_s();
+    const double t0 = now_s();
+    const auto out = assim::make_queue(o)->run(jobs);
+    PoolRun r;
+    r.wall = now_s() - t0;
+    r.cpu = children_cpu_s() - cpu0;
+    double busy = 0, first = 1e300, last = -1e300;
+    for (std::size_t i = 0; i < jobs.size(); ++i) {
+      EXPECT_TRUE(out[i].ok) << out[i].message;
+      const double s = std::stod(slurp(fs::path(jobs[i].workdir) / "start"));
+      const double e = std::stod(slurp(fs::path(jobs[i].workdir) / "end"));
+      busy += e - s;
+      first = std::min(first, s);
+      last = std::max(last, e);
+    }
+    // wall clock of the jobs' own stamps (date), so both ends use the same clock
+    r.occupancy = busy / (width * (last - first));
+    return r;
+  }
+
+  fs::path dir_, script_;
+};
+
+}  // namespace
+
+TEST_F(Throughput, LocalPoolWidthOneVersusTwo) {
+  // calibrate n by CPU time (not wall time, which the machine's load inflates)
+  long n = 2000000;
+  {
+    const PoolRun probe = run(1, n, 100);
+    n = static_cast<long>(n * kJobSeconds / std::max(probe.cpu / kJobs, 1e-3));
+  }
+  PoolRun best1, best2;
+  best1.wall = best2.wall = 1e300;
+  for (int round = 0; round < kRounds; ++round) {
+    for (int width : {1, 2}) {
+      const PoolRun r = run(width, n, round);
+      std::printf("round %d width %d: wall %.3f s, occupancy %.3f, children CPU %.3f s\n", round,
+                  width, r.wall, r.occupancy, r.cpu);
+      PoolRun& best = width == 1 ? best1 : best2;
+      if (r.wall < best.wall) best = r;
+    }
+  }
+  const double efficiency = best1.wall / (2 * best2.wall);
+  const double share1 = best1.cpu / (1 * best1.wall), share2 = best2.cpu / (2 * best2.wall);
+  std::printf("jobs %d x ~%.2f s CPU (awk n=%ld); hardware_cores %d\n", kJobs, kJobSeconds, n,
+              assim::hardware_cores());
+  std::printf("width 1: %.3f s; width 2: %.3f s; speed-up %.3f; parallel efficiency %.1f %%\n",
+              best1.wall, best2.wall, best1.wall / best2.wall, 100 * efficiency);
+  std::printf("occupancy (queue overhead): width 1 %.3f, width 2 %.3f\n", best1.occupancy,
+              best2.occupancy);
+  std::printf(
+      "CPU the jobs got per core of the pool: width 1 %.3f, width 2 %.3f "
+      "(below 1: other processes took the cores)\n",
+      share1, share2);
+  EXPECT_GE(best1.occupancy, kOccupancyFloor);
+  EXPECT_GE(best2.occupancy, kOccupancyFloor);
+  if (share2 < kIdleShare) {
+    std::printf(
+        "parallel efficiency NOT asserted: the width-2 jobs got only %.0f %% of each "
+        "core (the machine is busy with other work), so wall time measures the load, "
+        "not the pool\n",
+        100 * share2);
+    return;
+  }
+  EXPECT_GE(efficiency, kEfficiencyFloor)
+      << "the width-2 pool was barely faster than width 1 although the cores were free; "
+         "the jobs did not run side by side";
+}
