@@ -48,4 +48,41 @@ class Summary {
   std::unique_ptr<Impl> impl_;
 };
 
+// ---------------------------------------------------------------------------------------
+// Restarting from an edited state (sequential EnKF, issue 5 deliverable 4): the state of
+// a run at a report step, read from its unified restart file, and a new deck that starts
+// from a given state instead of its equilibration.
+
+// Per-cell state, global cell order (i fastest, then j, then k), in the deck's units
+// (FIELD: psia, Mscf/stb; METRIC: bar, sm3/sm3). Inactive cells hold 0.
+struct CellState {
+  std::vector<double> pressure;
+  std::vector<double> swat;  // empty when the deck has no water phase
+  std::vector<double> sgas;  // empty when the deck has no gas phase
+  std::vector<double> rs;    // empty unless the deck has dissolved gas (DISGAS)
+  int report_step = 0;       // the state is at the end of this report step
+  double time_days = 0;      // simulated days since START
+};
+
+// Reads report step `report_step` of CASE.UNRST (CASE = OUTPUT_DIR/NAME as FlowRun::summary;
+// the deck must ask for unified restart output: UNIFOUT in RUNSPEC and RPTRST 'BASIC=n'
+// in SCHEDULE) with CASE.EGRID for the active cells. Throws common::RunError naming the
+// file when it, the step or PRESSURE is missing.
+CellState read_restart_state(const std::string& case_path, int report_step);
+
+// Writes OUT_DECK: a copy of DECK that starts from `state` at its report step:
+//  - SOLUTION: the equilibration keywords (EQUIL, RSVD, RVVD, PBVD, PDVD) are replaced by
+//    PRESSURE, SWAT, SGAS and RS (each present when the deck has that phase / DISGAS);
+//  - SCHEDULE: the first state.report_step report steps (TSTEP entries, DATES records)
+//    are dropped; the keywords between them (well specifications and controls) stay, as
+//    they still apply; START moves forward to the restart date (whole days only);
+//  - INCLUDE paths become absolute, so OUT_DECK may live in another folder.
+// The new run's TIME counts from the restart. What a restart file would carry besides
+// the cell state is not carried: well states start afresh and the time step restarts
+// from flow's initial step. Decks with VAPOIL (RV), ACTIONX or UDQ are refused. Throws
+// common::InputError (located in DECK) when DECK cannot be edited so, or when the state's
+// sizes do not match DIMENS; common::RunError when a file cannot be read or written.
+void write_restart_deck(const std::string& deck, const std::string& out_deck,
+                        const CellState& state);
+
 }  // namespace flow::opm
