@@ -321,7 +321,7 @@ const Stage* Workflow::find(const std::string& name) const {
 const common::Schema& workflow_schema() {
   static const common::Schema schema = [] {
     common::Schema s;
-    s.string("description", "", "Free text: what the workflow does.");
+    s.string("description", std::nullopt, "Free text: what the workflow does.");
     s.string("out", "out/<file name without .yaml>",
              "Output root OUT, relative to the workflow file's folder (`--out` overrides, "
              "relative to the current folder). Stage NAME writes OUT/NAME, its log "
@@ -331,11 +331,12 @@ const common::Schema& workflow_schema() {
               "in dependency order, file order among independent ones.")
         .required = true;
     const std::string p = kStage;
+    s.section("stages.<name>", "One stage; NAME is also the name of its output folder OUT/NAME.");
     s.choice(p + "kind", {"fracsim", "mapper", "assim", "command"}, std::nullopt,
              "fracsim/mapper/assim: `EXE run CONFIG --out OUT/NAME ARGS...` with the project's "
              "executable; command: the argument vectors of `run`.")
         .required = true;
-    s.string(p + "description", "", "Free text.");
+    s.string(p + "description", std::nullopt, "Free text.");
     s.string(p + "config", std::nullopt,
              "Project kinds (required): the scene / map / assim YAML, relative to the workflow "
              "file. Its content is an input of the stage.");
@@ -344,20 +345,23 @@ const common::Schema& workflow_schema() {
               "`fractures.file: ${stages.frac.out}/result.h5`. The edited file is written to "
               "OUT/.workflow/config/NAME.yaml (relative paths left in it then start from there: "
               "override them with absolute paths or ${...}).");
-    s.string(p + "args", "[]", "Project kinds: extra command-line arguments (a list).");
+    s.string(p + "args", "[]", "List of strings. Project kinds: extra command-line arguments.");
     s.string(p + "run", std::nullopt,
-             "Command kind (required): an argument vector [program, arg, ...] or a list of them, "
+             "List of strings, or a list of such lists. Command kind (required): an argument "
+             "vector [program, arg, ...] or a list of them, "
              "run in order, each must exit 0; never a shell string. The program is looked up "
              "like ${bin.NAME} when it has no '/'. Runs in the workflow file's folder; write "
              "into ${out}.");
     s.section(p + "env", "Environment variables set for the stage's programs, NAME: value.");
-    s.string(p + "inputs", "[]",
-             "Files or folders (a list; relative to the workflow file) whose content decides "
-             "whether the stage is up to date; ${stages.X.out}/... makes X a dependency.");
+    s.string(
+        p + "inputs", "[]",
+        "List of strings: files or folders (relative to the workflow file) whose content decides "
+        "whether the stage is up to date; ${stages.X.out}/... makes X a dependency.");
     s.string(p + "outputs", "[]",
-             "Paths inside the stage's folder that must exist after success (a list); "
+             "List of strings: paths inside the stage's folder that must exist after success; "
              "references into the folder from other stages must name one of them.");
-    s.string(p + "after", "[]", "Stages that must run first without a file passing between them.");
+    s.string(p + "after", "[]",
+             "List of stage names that must run first without a file passing between them.");
     return s;
   }();
   return schema;

@@ -1,0 +1,50 @@
+# The quickstart pipeline of workflows/quickstart.yaml with the executables alone, for
+# people who prefer Make (or a shell):
+#   make -f workflows/Makefile                      # from the checkout's top folder
+#   make -f workflows/Makefile OUT=/tmp/qs BUILD=/path/to/build
+# Same stages and files as `workflow run workflows/quickstart.yaml`, folder for folder:
+# OUT/frac (fracsim), OUT/map (mapper), OUT/darcy/case (OpenFOAM run of the mapped case).
+# Make decides by modification times, so touching the scene reruns everything after it;
+# the workflow runner decides by content hashes (docs/workflows.md).
+# The assim stage is not here yet, as in the workflow (assim is being written).
+
+ROOT  := $(abspath $(dir $(lastword $(MAKEFILE_LIST)))/..)
+BUILD ?= $(ROOT)/build
+OUT   ?= $(ROOT)/out/quickstart-make
+override OUT := $(abspath $(OUT))
+
+FRACSIM := $(BUILD)/fracsim/fracsim
+MAPPER  := $(BUILD)/mapper/mapper
+SOLVER  := $(BUILD)/flow/fracpipeDarcyFoam
+SCENE   := $(ROOT)/cases/injection_small.yaml
+MAP     := $(ROOT)/cases/mapper/quickstart_map.yaml
+export WM_PROJECT_DIR ?= /usr/share/openfoam
+
+.PHONY: all clean
+all: $(OUT)/darcy/case/postProcessing/wells.csv
+	@echo "outputs: $(OUT)/frac $(OUT)/map $(OUT)/darcy"
+
+# fracsim writes through DIR/.partial-<pid> and renames at the end: result.h5 only
+# appears complete.
+$(OUT)/frac/result.h5: $(SCENE) $(FRACSIM)
+	$(FRACSIM) run $(SCENE) --out $(OUT)/frac --quiet
+
+# The map file points at ../../out/injection_small/result.h5; point it at our fractures
+# (the mapper reads `fractures.file` relative to the map file, so an absolute path here).
+$(OUT)/map.yaml: $(MAP)
+	@mkdir -p $(OUT)
+	sed 's|^\(  file:\).*|\1 $(OUT)/frac/result.h5|' $(MAP) > $@.tmp && mv $@.tmp $@
+
+$(OUT)/map/grid.h5: $(OUT)/map.yaml $(OUT)/frac/result.h5 $(MAPPER)
+	$(MAPPER) run $(OUT)/map.yaml --out $(OUT)/map
+
+# Run on a copy of the mapped case in a temporary folder, renamed when the solver succeeded.
+$(OUT)/darcy/case/postProcessing/wells.csv: $(OUT)/map/grid.h5 $(SOLVER)
+	rm -rf $(OUT)/darcy.tmp && mkdir -p $(OUT)/darcy.tmp
+	cp -r $(OUT)/map/openfoam $(OUT)/darcy.tmp/case
+	$(SOLVER) -case $(OUT)/darcy.tmp/case > $(OUT)/darcy.tmp/log.fracpipeDarcyFoam 2>&1 || \
+	  { tail -20 $(OUT)/darcy.tmp/log.fracpipeDarcyFoam; rm -rf $(OUT)/darcy.tmp; exit 1; }
+	rm -rf $(OUT)/darcy && mv $(OUT)/darcy.tmp $(OUT)/darcy
+
+clean:
+	rm -rf $(OUT)
