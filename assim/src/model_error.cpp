@@ -62,10 +62,19 @@ std::vector<int> parse_cells(const std::string& text, int nx, int ny) {
 
 Eigen::VectorXd CovarianceMethod::trend(int step, int cells_count) const {
   Eigen::VectorXd mu = Eigen::VectorXd::Zero(cells_count);
+  if (mode != "trend") return mu;
   // seed eq. 7.13, as the signed mean of the parameter error (see model_error.hpp)
   for (int c : cells.open) mu(c) += c1 * std::exp(-step / tau1);
   for (int c : cells.sealed) mu(c) -= c2 * std::exp(-step / tau2);
   return mu;
+}
+
+Eigen::VectorXd CovarianceMethod::extra_sd(int step, int cells_count) const {
+  Eigen::VectorXd v = Eigen::VectorXd::Zero(cells_count);
+  if (mode != "variance") return v;
+  for (int c : cells.open) v(c) += c1 * std::exp(-step / tau1);
+  for (int c : cells.sealed) v(c) += c2 * std::exp(-step / tau2);
+  return v.cwiseSqrt();
 }
 
 ModelError::ModelError(GaussianField parameter_field, int parameters, int states, double state_sd,
@@ -86,6 +95,8 @@ Eigen::MatrixXd ModelError::sample(int step, Eigen::Index members, const Eigen::
   Eigen::MatrixXd w = Eigen::MatrixXd::Zero(parameters_ + states_ + nd, members);
   if (has_field_) w.topRows(parameters_) = field_.sample(rng, members);
   w.topRows(parameters_).colwise() += method_.trend(step, parameters_);
+  w.topRows(parameters_) +=
+      method_.extra_sd(step, parameters_).asDiagonal() * rng.normal_matrix(parameters_, members);
   if (state_sd_ > 0)
     w.middleRows(parameters_, states_) = state_sd_ * rng.normal_matrix(states_, members);
   if (data_factor > 0)

@@ -35,11 +35,17 @@ struct FractureCells {
 std::vector<int> parse_cells(const std::string& text, int nx, int ny);
 
 struct CovarianceMethod {
+  // "trend": the terms are the signed mean of w_m (above); "variance": they are added to
+  // the diagonal of Psi on both kinds of cells (the sign of the sealed term cannot be kept:
+  // a variance must stay >= 0), so the data decide the direction.
+  std::string mode = "trend";
   double c1 = 0, tau1 = 20;  // open fractures
   double c2 = 0, tau2 = 20;  // sealed fractures
   FractureCells cells;
   // mu_t over the parameters (size `cells`).
   Eigen::VectorXd trend(int step, int cells) const;
+  // Extra standard deviation per cell (variance mode; zeros in trend mode).
+  Eigen::VectorXd extra_sd(int step, int cells) const;
 };
 
 class ModelError {
