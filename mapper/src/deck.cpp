@@ -164,7 +164,7 @@ std::string eclipse_deck(const flow::Grid& g, const BlackOil& b, const WellSpec&
   d << "SOLUTION\nEQUIL\n";
   d << fmt::format("{:.6g} {:.6g} {:.6g} 0 {:.6g} 0 1 0 0 /\n", top, pi, bottom + 100, top - 100);
   d << fmt::format("RSVD\n{:.6g} {:.6g}\n{:.6g} {:.6g} /\n", top - 100, rsb, bottom + 100, rsb);
-  d << "SUMMARY\nFOPR\nFOPT\nFPR\nFGOR\nWBHP\n/\nWOPR\n/\nWGOR\n/\nWOPT\n/\n";
+  d << "SUMMARY\nFOIP\nFOPR\nFOPT\nFPR\nFGOR\nWBHP\n/\nWOPR\n/\nWGOR\n/\nWOPT\n/\n";
   d << "SCHEDULE\nRPTRST\n'BASIC=1' /\n";
   const int iw = std::clamp(static_cast<int>(std::floor((w.x - g.origin[0]) / g.dx)), 0, g.nx - 1);
   const int jw = std::clamp(static_cast<int>(std::floor((w.y - g.origin[1]) / g.dy)), 0, g.ny - 1);
