@@ -57,6 +57,37 @@ void update_apertures(const Model& m, const Eigen::VectorXd& u, FlowLattice& lat
   }
 }
 
+// A well at run time: its wellbore particles and pores, its clusters' perforation pores,
+// the stage pumping now and the flow group (one pressure unknown) that stage feeds.
+struct ClusterRt {
+  std::vector<int> pores;  // the perforation notch's pores
+  int stage = 0;
+  double vfrac_ref = 0;  // fracture volume of its pores at the start of the step
+  double taken = 0;      // what it took in the last flow solve (m^3/s)
+};
+struct WellRt {
+  const Scene::Well* w = nullptr;
+  std::vector<int> particles;   // the wellbore
+  std::vector<int> wall_pores;  // pores with a wellbore particle as vertex
+  std::vector<ClusterRt> clusters;
+  int stage = -1;  // pumping now (-1: none)
+  int group = -1;
+  std::size_t series = 0;  // index into RunResult::wellbores
+};
+
+double distance_to_segment(double px, double py, double x0, double y0, double x1, double y1) {
+  const double dx = x1 - x0, dy = y1 - y0, l2 = dx * dx + dy * dy;
+  const double t = l2 > 0 ? std::clamp(((px - x0) * dx + (py - y0) * dy) / l2, 0.0, 1.0) : 0.0;
+  return std::hypot(px - (x0 + t * dx), py - (y0 + t * dy));
+}
+
+// Stage of well w pumping at time t (-1: none).
+int active_stage(const Scene::Well& w, double t) {
+  for (std::size_t k = 0; k < w.stages.size(); ++k)
+    if (w.stages[k].start <= t && t < w.stages[k].end) return static_cast<int>(k);
+  return -1;
+}
+
 }  // namespace
 
 void run_coupled(const Scene& scene, Model& m, MechanicsSolver& solver, Eigen::VectorXd& u,
@@ -90,6 +121,176 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& solver, Eigen::V
     w.y = inj.y;
     r.wellbores.push_back(w);
   }
+  for (const auto& inj : scene.injections)
+    r.sources.push_back({r.wellbores[&inj - scene.injections.data()].name, inj.x, inj.y});
+
+  // Wells (DESIGN 3.5).
+  std::vector<WellRt> wells;
+  const Packing& pk = r.packing;
+  for (const Scene::Well& w : scene.wells) {
+    WellRt wr;
+    wr.w = &w;
+    std::vector<char> is_well(pk.size(), 0);
+    for (std::size_t i = 0; i < pk.size(); ++i)
+      if (distance_to_segment(pk.x[i], pk.y[i], w.x0, w.y0, w.x1, w.y1) <= w.radius) {
+        wr.particles.push_back(static_cast<int>(i));
+        is_well[i] = 1;
+      }
+    if (wr.particles.empty())
+      throw common::InputError({scene.file, 0}, "wells",
+                               fmt::format("well '{}': no particle lies within its radius "
+                                           "{:.4g} m of its line",
+                                           w.name, w.radius));
+    for (int k = 0; k < lat->pores(); ++k)
+      for (int v : lat->pore(k).v)
+        if (is_well[v]) {
+          wr.wall_pores.push_back(k);
+          break;
+        }
+    if (w.cemented) {
+      // Casing and cement: the wellbore particles are held where the in-situ stress put them.
+      for (int i : wr.particles)
+        for (int d = 0; d < 3; ++d)
+          m.tethers.push_back({3 * i + d, u[3 * i + d], 100 * m.mean_kn()});
+    } else {
+      // Open hole: the fluid column does not fail (its bonds cannot break). The seed also
+      // gives it a small shear stiffness; not modelled here (the bonds keep the rock's).
+      for (int b = 0; b < m.bonds(); ++b) {
+        Bond& bd = r.packing.bonds[b];
+        if (is_well[bd.i] && is_well[bd.j]) bd.eps_c = bd.phi_c = 1e30;
+      }
+    }
+    WellboreSeries series;
+    series.name = w.name;
+    series.x = 0.5 * (w.x0 + w.x1);
+    series.y = 0.5 * (w.y0 + w.y1);
+    for (std::size_t c = 0; c < w.clusters.size(); ++c) {
+      const Scene::Cluster& cl = w.clusters[c];
+      // The perforation: a notch through the well, bonds cut, its pores fed by the well.
+      Crack notch;
+      notch.cx = cl.x;
+      notch.cy = cl.y;
+      notch.half_length = 0.5 * w.perforation_length;
+      notch.angle = cl.angle;
+      open_crack(m, cut_bonds(r.packing, notch));
+      ClusterRt crt;
+      crt.stage = cl.stage;
+      std::vector<char> mark(lat->pores(), 0);
+      const double ex = notch.half_length * notch.tx(), ey = notch.half_length * notch.ty();
+      for (int t : lat->throats_crossing(cl.x - ex, cl.y - ey, cl.x + ex, cl.y + ey))
+        for (int q : {lat->throat(t).a, lat->throat(t).b})
+          if (!mark[q]) mark[q] = 1, crt.pores.push_back(q);
+      if (crt.pores.empty()) crt.pores.push_back(lat->locate(cl.x, cl.y));
+      const std::string name = fmt::format("{}.cluster{}", w.name, c);
+      series.cluster_names.push_back(name);
+      series.cluster_rate.emplace_back();
+      r.sources.push_back({name, cl.x, cl.y});
+      wr.clusters.push_back(std::move(crt));
+    }
+    spdlog::info("well {}: {} wellbore particles ({}), {} clusters, {} stages", w.name,
+                 wr.particles.size(), w.cemented ? "cemented" : "open hole", w.clusters.size(),
+                 w.stages.size());
+    wr.series = r.wellbores.size();
+    r.wellbores.push_back(std::move(series));
+    wells.push_back(std::move(wr));
+  }
+  if (!wells.empty()) m.contacts_enabled = true;  // perforations are open cracks
+  // Switches each well to the stage pumping at time t: unlinks the previous stage's group
+  // (its fractures keep their fluid), holds its fractures when the treatment is `fixed`,
+  // links the new stage's perforations (and the open-hole wall) to one pressure.
+  auto switch_stages = [&](double t) {
+    bool changed = false;
+    for (WellRt& wr : wells) {
+      const int st = active_stage(*wr.w, t);
+      if (st == wr.stage) continue;
+      changed = true;
+      if (wr.group >= 0) {
+        for (int q : fs.group_pores(wr.group)) fs.set_injection(q, 0.0);
+        fs.unlink_group(wr.group);
+        wr.group = -1;
+        const Scene::Stage& old = wr.w->stages[wr.stage];
+        if (wr.w->fixed_after_shut_in) {
+          // Propped: the particles of the bonds that broke during the stage stay put.
+          std::vector<char> held(pk.size(), 0);
+          for (const Event& e : r.events) {
+            if (e.time < old.start || e.time > old.end + 1e-12) continue;
+            for (int i : {pk.bonds[e.bond].i, pk.bonds[e.bond].j})
+              if (!held[i]) {
+                held[i] = 1;
+                for (int d = 0; d < 3; ++d)
+                  m.tethers.push_back({3 * i + d, u[3 * i + d], 100 * m.mean_kn()});
+              }
+          }
+          spdlog::info("t = {:.4g} s: well {} stage {} shut in; its fractures held (fixed)", t,
+                       wr.w->name, wr.stage);
+        } else {
+          spdlog::info("t = {:.4g} s: well {} stage {} shut in; its fractures free", t, wr.w->name,
+                       wr.stage);
+        }
+      }
+      wr.stage = st;
+      if (st < 0) continue;
+      std::vector<int> pores;
+      std::vector<char> mark(lat->pores(), 0);
+      auto add = [&](int q) {
+        if (!mark[q] && fs.group_of(q) < 0) mark[q] = 1, pores.push_back(q);
+      };
+      if (!wr.w->cemented)
+        for (int q : wr.wall_pores) add(q);
+      for (const ClusterRt& c : wr.clusters)
+        if (c.stage == st)
+          for (int q : c.pores) add(q);
+      if (pores.empty())
+        throw common::RunError(
+            fmt::format("well {} stage {}: no perforation pores to pump into", wr.w->name, st));
+      wr.group = fs.link_pores(pores);
+      fs.set_injection(pores.front(), wr.w->stages[st].rate);
+      lat->set_viscosity(wr.w->stages[st].viscosity);
+      spdlog::info("t = {:.4g} s: well {} stage {} pumps {:.4g} m3/s into {} pores", t, wr.w->name,
+                   st, wr.w->stages[st].rate, pores.size());
+    }
+    return changed;
+  };
+  // Next stage start or end after t (stages are stepped to exactly).
+  auto next_event = [&](double t) {
+    double nx = scene.end_time;
+    for (const WellRt& wr : wells)
+      for (const Scene::Stage& st : wr.w->stages)
+        for (double e : {st.start, st.end})
+          if (e > t * (1 + 1e-12) + 1e-12) nx = std::min(nx, e);
+    return nx;
+  };
+  auto well_pressure = [&](const WellRt& wr) {
+    if (wr.group >= 0) return fs.pressure()[fs.group_pores(wr.group).front()];
+    return wr.clusters.empty() ? fs.pressure()[wr.wall_pores.front()]
+                               : fs.pressure()[wr.clusters.front().pores.front()];
+  };
+
+  auto cluster_fracture_volume = [&](const ClusterRt& c) {
+    double v = 0;
+    for (int q : c.pores) v += lat->fracture_volume(q);
+    return v;
+  };
+  // What a cluster took in the flow step just solved (m^3/s): flow out of its pores into
+  // pores outside the well's group, plus the growth of its pores' fracture volume and
+  // compressed fluid, all at the apertures and pressures of that solve.
+  auto cluster_inflow = [&](const WellRt& wr, const ClusterRt& c, const std::vector<double>& p0,
+                            double tau) {
+    double q = (cluster_fracture_volume(c) - c.vfrac_ref) / tau;
+    for (int pq : c.pores) {
+      q += lat->storage(pq) * (fs.pressure()[pq] - p0[pq]) / tau;
+      for (int th : lat->pore_throats(pq)) {
+        if (th < 0) continue;
+        const Throat& tt = lat->throat(th);
+        const int o = tt.a == pq ? tt.b : tt.a;
+        if (wr.group >= 0 && fs.group_of(o) == wr.group) continue;
+        if (std::find(c.pores.begin(), c.pores.end(), o) != c.pores.end()) continue;
+        q += tt.a == pq ? fs.throat_flux(th) : -fs.throat_flux(th);
+      }
+    }
+    return q;
+  };
+
   update_apertures(m, u, *lat, throat_bond);
   fs.set_pressure(std::vector<double>(lat->pores(), 0.0));
 
@@ -100,7 +301,8 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& solver, Eigen::V
   double injected_total = 0, stored_total = 0, fracture_total = 0, leaked_total = 0;
   common::Progress progress("time step", -1);
   while (t < scene.end_time * (1 - 1e-12)) {
-    dt = std::min(dt, scene.end_time - t);
+    if (switch_stages(t)) dt = std::min(dt, scene.time_step);  // start a stage gently
+    dt = std::min(dt, next_event(t) - t);
     // Flow and mechanics iterated within the step (seed 2.4.5, DESIGN 3.4): the
     // fracture volume depends on the pressure through the mechanics, and a one-pass
     // (explicit) coupling oscillates with growing amplitude once a crack opens (measured:
@@ -139,9 +341,13 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& solver, Eigen::V
           std::swap(m.state, state_start);
           update_apertures(m, u_start, *lat, throat_bond);
           fs.set_pressure(p_start);
+          for (WellRt& wr : wells)
+            for (ClusterRt& c : wr.clusters) c.vfrac_ref = cluster_fracture_volume(c);
           std::swap(m.state, state_start);
           update_apertures(m, u, *lat, throat_bond);
           ss = fs.step(dt);
+          for (WellRt& wr : wells)
+            for (ClusterRt& c : wr.clusters) c.taken = cluster_inflow(wr, c, p_start, dt);
         }
         const std::vector<double>& p_new = fs.pressure();
         double num = 0, den = 0;
@@ -219,12 +425,24 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& solver, Eigen::V
         throw common::RunError(fmt::format("t = {:.6g} s: pore pressure is not finite", t + dt));
     t += dt;
     ++step;
-    for (std::size_t k = 0; k < r.wellbores.size(); ++k) {
+    for (std::size_t k = 0; k < scene.injections.size(); ++k) {
       WellboreSeries& w = r.wellbores[k];
       w.time.push_back(t);
       w.pressure.push_back(fs.pressure()[source_pores[k]]);
       w.rate.push_back(scene.injections[k].rate);
       w.injected += scene.injections[k].rate * dt;
+    }
+    for (WellRt& wr : wells) {
+      WellboreSeries& w = r.wellbores[wr.series];
+      const double rate = wr.stage >= 0 ? wr.w->stages[wr.stage].rate : 0.0;
+      w.time.push_back(t);
+      w.pressure.push_back(well_pressure(wr));
+      w.rate.push_back(rate);
+      w.injected += rate * dt;
+      for (std::size_t c = 0; c < wr.clusters.size(); ++c) {
+        const ClusterRt& cl = wr.clusters[c];
+        w.cluster_rate[c].push_back(cl.stage == wr.stage ? cl.taken : 0.0);
+      }
     }
     if (scene.snapshot_every > 0 && step % scene.snapshot_every == 0) {
       r.snapshots.push_back(take_snapshot(m, u, t));

@@ -214,6 +214,13 @@ void FlowLattice::set_permeability(int t, double k) {
   touch(t);
 }
 
+void FlowLattice::set_viscosity(double mu) {
+  if (!(mu > 0)) throw std::invalid_argument("flow lattice: viscosity must be positive");
+  if (mu == params_.viscosity) return;
+  params_.viscosity = mu;
+  touch(-1);
+}
+
 void FlowLattice::set_porosity(int k, double phi) {
   if (!(phi >= 0 && phi <= 1)) throw std::invalid_argument("flow lattice: porosity not in [0, 1]");
   poro_[k] = phi;
@@ -422,15 +429,8 @@ void FlowSolver::analyse() {
   free_index_.assign(L.pores(), -1);
   free_pores_.clear();
   // One unknown per free pore, except that the pores of a group share one (numbered at
-  // the group's first pore). Their pressures are made equal first, at the storage-weighted
-  // mean, which keeps sum S p (the compressed volume).
+  // the group's first pore).
   std::vector<int> group_unknown(groups_, -1);
-  std::vector<double> sp(groups_, 0.0), s(groups_, 0.0);
-  for (int k = 0; k < L.pores(); ++k)
-    if (group_[k] >= 0) {
-      sp[group_[k]] += L.storage(k) * p_[k];
-      s[group_[k]] += L.storage(k);
-    }
   unknowns_ = 0;
   for (int k = 0; k < L.pores(); ++k) {
     if (fixed_[k]) continue;
@@ -442,7 +442,6 @@ void FlowSolver::analyse() {
     }
     if (group_unknown[g] < 0) group_unknown[g] = unknowns_++;
     free_index_[k] = group_unknown[g];
-    if (s[g] > 0) p_[k] = sp[g] / s[g];
   }
   const int n = unknowns_;
   Chol& C = *chol_;
@@ -676,6 +675,22 @@ StepStats FlowSolver::solve(double dt) {
   const double dt_inv = dt > 0 ? 1 / dt : 0.0;
   const int n = unknowns_;
   std::vector<double> p = p_;  // fixed pores already hold their new values
+  if (groups_ > 0) {
+    // The iterate starts with one pressure per group (the storage-weighted mean of p^n; the
+    // increments are then common to the group). p^n itself stays per pore in the storage
+    // term, so newly linked pores at different pressures still balance.
+    std::vector<double> sp(groups_, 0.0), sw(groups_, 0.0), pm(groups_, 0.0);
+    std::vector<int> count(groups_, 0);
+    for (int k : free_pores_)
+      if (group_[k] >= 0) {
+        sp[group_[k]] += L.storage(k) * p_[k];
+        sw[group_[k]] += L.storage(k);
+        pm[group_[k]] += p_[k];
+        ++count[group_[k]];
+      }
+    for (int k : free_pores_)
+      if (const int g = group_[k]; g >= 0) p[k] = sw[g] > 0 ? sp[g] / sw[g] : pm[g] / count[g];
+  }
   if (n > 0) {
     if (factored_dt_inv_ != dt_inv) {
       factorize(dt_inv);

@@ -154,9 +154,10 @@ Snapshot detail::take_snapshot(const Model& m, const Eigen::VectorXd& u, double 
 
 namespace {
 
-// Per injection point: the cluster of broken bonds connected to it (through shared
-// particles), its length along its principal axis, largest aperture and the deviation of
-// that axis from S_Hmax (y).
+// Per source (injection point or perforation cluster): the broken and pre-cut bonds
+// connected to it (through shared particles; the perforation notch is part of its fracture),
+// their extent along the principal axis, largest aperture and the deviation of that axis from
+// S_Hmax (y). broken_bonds counts only bonds broken by the run.
 nlohmann::json fracture_summary(const Scene& scene, const RunResult& r, const Model& m,
                                 const Eigen::VectorXd& u) {
   nlohmann::json out = nlohmann::json::array();
@@ -169,24 +170,27 @@ nlohmann::json fracture_summary(const Scene& scene, const RunResult& r, const Mo
     while (parent[i] != i) i = parent[i] = parent[parent[i]];
     return i;
   };
+  // Broken bonds and pre-cut ones (perforation notches) join particles.
   for (int b = 0; b < m.bonds(); ++b)
-    if (m.state[b] == BondState::kBroken) parent[find(p.bonds[b].i)] = find(p.bonds[b].j);
-  for (std::size_t k = 0; k < scene.injections.size(); ++k) {
-    const auto& inj = scene.injections[k];
+    if (m.state[b] != BondState::kIntact) parent[find(p.bonds[b].i)] = find(p.bonds[b].j);
+  for (std::size_t k = 0; k < r.sources.size(); ++k) {
+    const FractureSource& inj = r.sources[k];
     // Broken bonds within 2 r_max of the source seed the cluster.
     std::vector<int> roots;
     for (int b = 0; b < m.bonds(); ++b) {
-      if (m.state[b] != BondState::kBroken) continue;
+      if (m.state[b] == BondState::kIntact) continue;
       const Bond& bd = p.bonds[b];
       const double mx = 0.5 * (p.x[bd.i] + p.x[bd.j]), my = 0.5 * (p.y[bd.i] + p.y[bd.j]);
       if (std::hypot(mx - inj.x, my - inj.y) < 4 * scene.packing.r_max) roots.push_back(find(bd.i));
     }
     std::vector<double> xs, ys;
     double max_ap = 0;
+    long broken = 0;
     for (int b = 0; b < m.bonds(); ++b) {
-      if (m.state[b] != BondState::kBroken) continue;
+      if (m.state[b] == BondState::kIntact) continue;
       const Bond& bd = p.bonds[b];
       if (std::find(roots.begin(), roots.end(), find(bd.i)) == roots.end()) continue;
+      broken += m.state[b] == BondState::kBroken;
       xs.push_back(0.5 * (p.x[bd.i] + p.x[bd.j]));
       ys.push_back(0.5 * (p.y[bd.i] + p.y[bd.j]));
       const double dx = p.x[bd.j] - p.x[bd.i], dy = p.y[bd.j] - p.y[bd.i], len = std::hypot(dx, dy);
@@ -220,8 +224,8 @@ nlohmann::json fracture_summary(const Scene& scene, const RunResult& r, const Mo
       length = hi - lo;
       deviation = std::abs(90.0 - std::abs(ang * 180.0 / M_PI));  // from the y axis
     }
-    out.push_back({{"perforation", fmt::format("injection{}", k)},
-                   {"broken_bonds", xs.size()},
+    out.push_back({{"perforation", inj.name},
+                   {"broken_bonds", broken},
                    {"length_m", length},
                    {"max_aperture_m", max_ap},
                    {"tip_deviation_deg", deviation}});
@@ -302,7 +306,8 @@ RunResult simulate(const Scene& scene, const RunOptions& opt) {
 
   if (scene.has_flow()) {
     r.effects.push_back("flow");
-    r.effects.push_back("injection");
+    if (!scene.injections.empty()) r.effects.push_back("injection");
+    if (!scene.wells.empty()) r.effects.push_back("wells");
     // Pressurised cracks keep their full pressure; the injection drives the run.
     m.f_ext.setZero();
     for (const CrackResult& cr : r.cracks)
@@ -380,6 +385,13 @@ RunResult simulate(const Scene& scene, const RunOptions& opt) {
                               {"breakdown_pressure_Pa", peak},
                               {"final_pressure_Pa", w.pressure.empty() ? 0.0 : w.pressure.back()},
                               {"injected_volume_m3", w.injected}});
+    nlohmann::json& jw = j["wellbores"].back();
+    for (std::size_t c = 0; c < w.cluster_names.size(); ++c) {
+      double vol = 0;
+      for (std::size_t k = 0; k < w.cluster_rate[c].size(); ++k)
+        vol += w.cluster_rate[c][k] * (w.time[k] - (k ? w.time[k - 1] : 0.0));
+      jw["clusters"].push_back({{"name", w.cluster_names[c]}, {"volume_taken_m3", vol}});
+    }
   }
   if (scene.has_flow()) {
     j["mass_balance_relative_error"] = r.max_mass_balance_error;

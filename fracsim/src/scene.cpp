@@ -1,5 +1,6 @@
 #include "fracsim/scene.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include <fmt/format.h>
@@ -177,6 +178,44 @@ const common::Schema& scene_schema() {
                             "Volume rate over the thickness h (e.g. '50 bbl/min').");
     rate.required = true;
     rate.min = 0;
+    s.list("wells",
+           "Wellbores (DESIGN 3.5): a line of particles with perforation clusters fed "
+           "from one wellbore pressure by a total pump rate, stage by stage.");
+    s.string("wells[].name", std::nullopt, "Name (outputs use it).").required = true;
+    s.vector("wells[].from", kLength, 2, std::nullopt, "One end [x, y].").required = true;
+    s.vector("wells[].to", kLength, 2, std::nullopt, "Other end [x, y].").required = true;
+    s.choice("wells[].completion", {"cemented", "open_hole"}, "cemented",
+             "cemented: wellbore particles held, fluid enters only at perforations; "
+             "open_hole: wellbore bonds do not break and the whole wall takes fluid.");
+    s.quantity("wells[].radius", kLength, "0 m",
+               "Particles within this distance of the line are the wellbore (0: r_max).")
+        .min = 0;
+    s.quantity("wells[].perforation_length", kLength, "0 m",
+               "Total length of each perforation notch across the well (0: 2 radius + 6 r_max).")
+        .min = 0;
+    s.choice("wells[].shut_in", {"free", "fixed"}, "free",
+             "After a stage ends its fractures stay free (fluid-filled, fluid conserved) or "
+             "fixed (propped: their particles held where they are).");
+    s.list("wells[].clusters", "Perforation clusters.");
+    s.vector("wells[].clusters[].at", kLength, 2, std::nullopt,
+             "Where [x, y]; moved onto the well's line.")
+        .required = true;
+    s.quantity("wells[].clusters[].angle", kAngle, "90 deg",
+               "Perforation direction relative to the well's direction.");
+    auto& cls = s.integer("wells[].clusters[].stage", 0, "The stage that pumps into it (index).");
+    cls.min = 0;
+    s.list("wells[].stages",
+           "Pumping stages in time (sequential fracturing: one per cluster set).");
+    s.quantity("wells[].stages[].start", common::dim::kTime, "0 s", "Start of pumping.").min = 0;
+    s.quantity("wells[].stages[].end", common::dim::kTime, std::nullopt, "Shut-in time.").required =
+        true;
+    auto& srate = s.quantity("wells[].stages[].rate", common::dim::kRate, std::nullopt,
+                             "Total pump rate into the wellbore over the thickness h.");
+    srate.required = true;
+    srate.min = 0;
+    s.quantity("wells[].stages[].viscosity", common::dim::kViscosity, "0 cP",
+               "Fluid viscosity of the stage (0: fluid.viscosity).")
+        .min = 0;
     s.section("time", "Time stepping of the coupled flow-mechanics run (with injection).");
     auto& te = s.quantity("time.end", common::dim::kTime, "60 s", "End of injection.");
     te.min = 0;
@@ -296,6 +335,93 @@ Scene from_config(const common::Config& c) {
                                             at[0], at[1]));
     s.injections.push_back({at[0], at[1], c.quantity(pre + "rate")});
   }
+  for (std::size_t w = 0; w < c.list_size("wells"); ++w) {
+    const std::string pre = fmt::format("wells[{}].", w);
+    Scene::Well well;
+    well.name = c.string(pre + "name");
+    for (const Scene::Well& o : s.wells)
+      if (o.name == well.name)
+        throw c.error(pre + "name", fmt::format("well name '{}' is used twice; expected unique "
+                                                "names",
+                                                well.name));
+    const auto a = c.vector(pre + "from"), e = c.vector(pre + "to");
+    well.x0 = a[0], well.y0 = a[1], well.x1 = e[0], well.y1 = e[1];
+    for (const auto& [key, pt] : {std::pair{"from", a}, std::pair{"to", e}})
+      if (pt[0] < b.x0 || pt[0] > b.x1() || pt[1] < b.y0 || pt[1] > b.y1())
+        throw c.error(pre + key, fmt::format("({:.4g} m, {:.4g} m) lies outside the domain; "
+                                             "expected a point inside it",
+                                             pt[0], pt[1]));
+    const double len = std::hypot(e[0] - a[0], e[1] - a[1]);
+    if (!(len > 2 * s.packing.r_max))
+      throw c.error(pre + "to", fmt::format("the well is {:.4g} m long; expected at least one "
+                                            "particle diameter ({:.4g} m)",
+                                            len, 2 * s.packing.r_max));
+    well.cemented = c.string(pre + "completion") == "cemented";
+    well.radius = c.quantity(pre + "radius");
+    if (well.radius == 0) well.radius = s.packing.r_max;
+    well.perforation_length = c.quantity(pre + "perforation_length");
+    if (well.perforation_length == 0)
+      well.perforation_length = 2 * well.radius + 6 * s.packing.r_max;
+    well.fixed_after_shut_in = c.string(pre + "shut_in") == "fixed";
+    const double tx = (e[0] - a[0]) / len, ty = (e[1] - a[1]) / len;
+    const double well_angle = std::atan2(ty, tx);
+    for (std::size_t k = 0; k < c.list_size(pre + "stages"); ++k) {
+      const std::string sp = fmt::format("{}stages[{}].", pre, k);
+      Scene::Stage st;
+      st.start = c.quantity(sp + "start");
+      st.end = c.quantity(sp + "end");
+      if (!(st.end > st.start))
+        throw c.error(sp + "end",
+                      fmt::format("end {:.4g} s is not after start {:.4g} s", st.end, st.start));
+      st.rate = c.quantity(sp + "rate");
+      st.viscosity = c.quantity(sp + "viscosity");
+      if (st.viscosity == 0) st.viscosity = s.viscosity;
+      well.stages.push_back(st);
+    }
+    if (well.stages.empty())
+      throw c.error(pre + "name",
+                    "the well has no stages; expected at least one "
+                    "(wells[].stages: start, end, rate)");
+    for (std::size_t k = 0; k < c.list_size(pre + "clusters"); ++k) {
+      const std::string cp = fmt::format("{}clusters[{}].", pre, k);
+      const auto at = c.vector(cp + "at");
+      // Onto the line, clamped to the well.
+      const double along = std::clamp((at[0] - a[0]) * tx + (at[1] - a[1]) * ty, 0.0, len);
+      Scene::Cluster cl;
+      cl.x = a[0] + along * tx;
+      cl.y = a[1] + along * ty;
+      cl.angle = well_angle + c.quantity(cp + "angle");
+      cl.stage = static_cast<int>(c.integer(cp + "stage"));
+      if (cl.stage >= static_cast<int>(well.stages.size()))
+        throw c.error(cp + "stage", fmt::format("stage {} does not exist; the well has {} "
+                                                "stage(s), numbered from 0",
+                                                cl.stage, well.stages.size()));
+      for (double sg : {-0.5, 0.5}) {
+        const double ex = cl.x + sg * well.perforation_length * std::cos(cl.angle);
+        const double ey = cl.y + sg * well.perforation_length * std::sin(cl.angle);
+        if (ex <= b.x0 || ex >= b.x1() || ey <= b.y0 || ey >= b.y1())
+          throw c.error(cp + "at",
+                        "the perforation reaches outside the domain; expected it "
+                        "inside (move the cluster or shorten "
+                        "wells[].perforation_length)");
+      }
+      well.clusters.push_back(cl);
+    }
+    if (well.clusters.empty() && well.cemented)
+      throw c.error(pre + "name",
+                    "a cemented well needs at least one cluster "
+                    "(wells[].clusters) to take fluid");
+    s.wells.push_back(std::move(well));
+  }
+  // One fluid at a time: stages pumping together must agree on the viscosity.
+  for (const Scene::Well& w1 : s.wells)
+    for (const Scene::Stage& a1 : w1.stages)
+      for (const Scene::Well& w2 : s.wells)
+        for (const Scene::Stage& a2 : w2.stages)
+          if (a1.start < a2.end && a2.start < a1.end && a1.viscosity != a2.viscosity)
+            throw c.error("wells",
+                          "two stages pumping at the same time have different "
+                          "viscosities; expected one fluid at a time");
   s.coupling_max_iterations = static_cast<int>(c.integer("flow.coupling.max_iterations"));
   s.coupling_tolerance = c.number("flow.coupling.tolerance");
   s.coupling_relaxation = c.number("flow.coupling.relaxation");

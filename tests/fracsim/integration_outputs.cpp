@@ -190,11 +190,11 @@ TEST(Outputs, QuickstartFolderIsCompleteAndReadable) {
   const std::string scene_text = slurp(kScene);
   EXPECT_EQ(j.at("scene_sha256").get<std::string>(), common::sha256_hex(scene_text));
   const long n = j.at("particles").get<long>();
-  EXPECT_GT(n, 10000);
+  EXPECT_GT(n, 5000);
   EXPECT_GT(j.at("bonds").get<long>(), n);
   EXPECT_GE(j.at("broken_bonds").get<long>(), 0);
   const auto effects = j.at("effects").get<std::vector<std::string>>();
-  for (const char* e : {"mechanics", "in_situ_stress", "cracks", "crack_pressure"})
+  for (const char* e : {"mechanics", "in_situ_stress", "flow", "wells"})
     EXPECT_NE(std::find(effects.begin(), effects.end(), e), effects.end()) << e;
   EXPECT_GT(j.at("timing_s").value("total", 0.0), 0.0);
 

@@ -12,6 +12,7 @@ TEST(Docs, SceneReferenceMatchesDeclaredKeys) {
 }
 
 TEST(Docs, ShippedScenesAreValid) {
-  for (const char* f : {"/cases/quickstart.yaml", "/cases/verification/sneddon.yaml"})
+  for (const char* f : {"/cases/quickstart.yaml", "/cases/pressurised_crack.yaml",
+                        "/cases/verification/sneddon.yaml"})
     EXPECT_NO_THROW(fracsim::load_scene(std::string(FRACPIPE_SOURCE_DIR) + f)) << f;
 }

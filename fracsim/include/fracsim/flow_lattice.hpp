@@ -86,6 +86,7 @@ class FlowLattice {
   void set_permeability(int t, double k);  // matrix permeability of throat t (m^2)
   double permeability(int t) const { return perm_[t]; }
   void set_porosity(int k, double phi);  // matrix porosity of pore k
+  void set_viscosity(double mu);         // fluid viscosity (a stage's fluid); every throat
   double porosity(int k) const { return poro_[k]; }
   // Opens throat t as a fracture of mechanical aperture b (m, clipped at 0; the residual
   // aperture is added), or closes it (matrix flow only).
@@ -189,8 +190,9 @@ class FlowSolver {
   void release_pressure(int pore);
   bool is_fixed(int pore) const { return fixed_[pore] != 0; }
   // Links pores into one pressure unknown (a wellbore and the perforation pores it feeds:
-  // no pressure drop between them, DESIGN 3.5); returns the group's id. At the next step
-  // their pressures are first made equal at the storage-weighted mean. A source on any of
+  // no pressure drop between them, DESIGN 3.5); returns the group's id. Each step solves
+  // for one pressure of the group (pores linked at different pressures balance through
+  // their own storage terms). A source on any of
   // them feeds the group; how it splits between the pores' fractures comes out of the
   // solve. Changing groups redoes the symbolic analysis. Fixed pores cannot be linked.
   int link_pores(const std::vector<int>& pores);

@@ -35,6 +35,16 @@ struct WellboreSeries {
   double x = 0, y = 0;
   std::vector<double> time, pressure, rate;  // s, Pa (pore pressure at the source), m^3/s
   double injected = 0;                       // m^3
+  // Wells with clusters: what each cluster took (m^3/s per step; the split of the pump
+  // rate, from the solve) and its name.
+  std::vector<std::string> cluster_names;
+  std::vector<std::vector<double>> cluster_rate;  // [cluster][step]
+};
+
+// Where fractures start: an injection point or a perforation cluster (summary per source).
+struct FractureSource {
+  std::string name;
+  double x = 0, y = 0;
 };
 
 struct RunResult {
@@ -52,6 +62,7 @@ struct RunResult {
   nlohmann::json summary;
   // Flow (only when the scene injects).
   std::vector<WellboreSeries> wellbores;
+  std::vector<FractureSource> sources;
   std::vector<double> pore_x, pore_y, pore_pressure;
   double max_mass_balance_error = 0;  // largest per-step relative error
   double cumulative_mass_balance_error = 0;

@@ -43,7 +43,30 @@ struct Scene {
     double x = 0, y = 0, rate = 0;  // m, m, m^3/s over the thickness
   };
   std::vector<Injection> injections;
-  bool has_flow() const { return !injections.empty(); }
+  // Wellbores (DESIGN 3.5): a line of particles; perforation clusters fed from one
+  // wellbore pressure unknown by the active stage's total pump rate.
+  struct Cluster {
+    double x = 0, y = 0;  // on the well's line (m)
+    double angle = 0;     // perforation direction from the x axis (rad)
+    int stage = 0;        // index into Well::stages
+  };
+  struct Stage {
+    double start = 0, end = 0;  // s
+    double rate = 0;            // total pump rate (m^3/s over the thickness)
+    double viscosity = 0;       // Pa s
+  };
+  struct Well {
+    std::string name;
+    double x0 = 0, y0 = 0, x1 = 0, y1 = 0;  // the well's line (m)
+    bool cemented = true;                   // else open hole (uncemented)
+    double radius = 0;                      // particles within this distance are the wellbore
+    double perforation_length = 0;          // total notch length through the well (m)
+    bool fixed_after_shut_in = false;       // shut-in: fractures held (propped) or free
+    std::vector<Cluster> clusters;
+    std::vector<Stage> stages;
+  };
+  std::vector<Well> wells;
+  bool has_flow() const { return !injections.empty() || !wells.empty(); }
   double end_time = 60, time_step = 1, max_time_step = 10;
   int max_breaks_per_time_step = 50;
   int coupling_max_iterations = 30;
