@@ -8,6 +8,11 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <thread>
+
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include "assim/queue.hpp"
 #include "assim/slurm/loopback.hpp"
@@ -171,4 +176,39 @@ TEST_F(SlurmQueueTest, SbatchMissingIsARunError) {
   const auto sh = script("t.sh", "true");
   EXPECT_THROW(assim::make_queue(o)->run({job("x", sh)}), common::RunError);
   ::setenv("PATH", saved.c_str(), 1);
+}
+
+TEST_F(SlurmQueueTest, TerminatedParentCancelsItsArray) {
+  // A child process of the test runs the slurm queue; SIGTERM to it must scancel the
+  // running array task before it dies of the signal, so nothing keeps running on the
+  // cluster.
+  const auto slow = script("long.sh", "echo $$ > job.pid; sleep 60");
+  const auto j = job("long", slow);
+  const pid_t parent = ::fork();
+  ASSERT_GE(parent, 0);
+  if (parent == 0) {
+    assim::QueueOptions o;
+    o.kind = "slurm";
+    o.poll_s = 0.25;
+    o.spool_dir = (dir_ / "spool").string();
+    assim::make_queue(o)->run({j});
+    ::_exit(0);  // not reached when the signal works
+  }
+  const fs::path pid_file = fs::path(j.workdir) / "job.pid";
+  for (int i = 0; i < 3000 && (!fs::exists(pid_file) || fs::file_size(pid_file) == 0); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  ASSERT_TRUE(fs::exists(pid_file)) << "the job did not start within 30 s";
+  const pid_t job_pid = std::stoi(slurp(pid_file));
+  ASSERT_EQ(::kill(parent, SIGTERM), 0);
+  int status = 0;
+  ASSERT_EQ(::waitpid(parent, &status, 0), parent);
+  EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGTERM) << "status " << status;
+  // scancel: SIGTERM to the task, SIGKILL after KillWait (2 s in the loopback slurm.conf)
+  bool gone = false;
+  for (int i = 0; i < 150 && !gone; ++i) {
+    gone = ::kill(job_pid, 0) != 0;
+    if (!gone) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  EXPECT_TRUE(gone) << "the Slurm task (pid " << job_pid << ") outlived the queue";
+  EXPECT_NE(slurp(j.log).find("stopped by signal 15"), std::string::npos) << slurp(j.log);
 }
