@@ -9,7 +9,7 @@
 // Two assertions, for two different things:
 //  - occupancy: the fraction of width x wall time during which the pool had a job
 //    running, from the jobs' own start/end stamps. It is the queue's own overhead
-//    (spawn, reap, polling) and does not depend on how busy the cores are: >= 0.9.
+//    (spawn, reap, polling) and hardly depends on how busy the cores are: >= 0.85.
 //  - parallel efficiency: the goal is >= 90 % (DESIGN 7, issue 5) and the measured value
 //    is recorded in the docs; the assertion is a lenient floor of 0.6 because this test
 //    runs on a 2-core machine shared with other developers' builds and tests. A value
@@ -40,7 +40,9 @@ constexpr double kJobSeconds = 0.4;  // CPU seconds per job
 // The efficiency floor is only meaningful when the jobs had the cores: asserted when the
 // width-2 jobs got at least this share of each core.
 constexpr double kIdleShare = 0.8;
-constexpr double kOccupancyFloor = 0.9;
+// The idle time includes each job's own sh and date start-up (before its first stamp and
+// after its last), tens of ms on the loaded machine against jobs of 0.4-2 s: 0.85.
+constexpr double kOccupancyFloor = 0.85;
 constexpr double kEfficiencyFloor = 0.6;  // lenient: shared machine, see above
 
 std::string slurp(const fs::path& p) {
@@ -163,4 +165,29 @@ TEST_F(Throughput, LocalPoolWidthOneVersusTwo) {
   EXPECT_GE(efficiency, kEfficiencyFloor)
       << "the width-2 pool was barely faster than width 1 although the cores were free; "
          "the jobs did not run side by side";
+}
+
+TEST_F(Throughput, PerJobOverheadOfTheLocalPool) {
+  // 200 jobs that do nothing (`true`) at width 2: what the pool costs per job (workdir,
+  // log header and footer, posix_spawn, reap, 5 ms polling). Floor: 50 ms per job, far
+  // above the measured value even on the loaded machine; forward runs take seconds.
+  constexpr int kN = 200;
+  constexpr double kMaxPerJobS = 0.05;
+  std::vector<assim::Job> jobs;
+  for (int i = 0; i < kN; ++i) {
+    assim::Job j;
+    j.name = "t" + std::to_string(i);
+    j.argv = {"true"};
+    j.workdir = (dir_ / "trivial" / j.name).string();
+    jobs.push_back(j);
+  }
+  assim::QueueOptions o;
+  o.width = 2;
+  const double t0 = now_s();
+  const auto out = assim::make_queue(o)->run(jobs);
+  const double wall = now_s() - t0;
+  for (const auto& r : out) ASSERT_TRUE(r.ok) << r.message;
+  std::printf("%d trivial jobs at width 2: %.3f s, %.2f ms per job, %.0f jobs/s\n", kN, wall,
+              1e3 * wall / kN, kN / wall);
+  EXPECT_LE(wall / kN, kMaxPerJobS);
 }
