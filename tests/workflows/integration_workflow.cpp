@@ -7,11 +7,13 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <regex>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -96,7 +98,24 @@ void datasets(const common::H5Reader& h, const std::string& group, std::vector<s
   }
 }
 
-// Compares every dataset of two HDF5 files bit for bit; returns how many were compared.
+// fracsim with flow is not bit-reproducible from run to run: two runs of
+// cases/injection_small.yaml break the same bonds in the same order but their floating-point
+// fields differ by up to 3e-14 of each field's largest magnitude (measured; its determinism
+// test covers dry scenes). So "the same files" means: the same datasets, shapes and integer
+// data exactly, and floating-point data within kRel of the field's largest magnitude.
+constexpr double kRel = 1e-12;
+
+// Largest |a - b| relative to the largest |a| of the field (0 when both are all zero).
+double field_difference(const std::vector<double>& a, const std::vector<double>& b) {
+  double diff = 0, scale = 0;
+  for (std::size_t i = 0; i < a.size() && i < b.size(); ++i) {
+    diff = std::max(diff, std::abs(a[i] - b[i]));
+    scale = std::max(scale, std::abs(a[i]));
+  }
+  return scale > 0 ? diff / scale : diff;
+}
+
+// Compares every dataset of two HDF5 files; returns how many were compared.
 std::size_t expect_same_datasets(const fs::path& a, const fs::path& b) {
   const common::H5Reader ha(a.string()), hb(b.string());
   std::vector<std::string> la, lb;
@@ -120,14 +139,100 @@ std::size_t expect_same_datasets(const fs::path& a, const fs::path& b) {
       EXPECT_EQ(ia, ib);
     } else {
       const auto da = ha.read_double(path), db = hb.read_double(path);
-      EXPECT_TRUE(
-          da.size() == db.size() &&
-          (da.empty() || std::memcmp(da.data(), db.data(), da.size() * sizeof(double)) == 0))
-          << "values differ";
+      EXPECT_EQ(da.size(), db.size());
+      EXPECT_LE(field_difference(da, db), kRel);
     }
     ++compared;
   }
   return compared;
+}
+
+// Text files (OpenFOAM dictionaries and fields, Eclipse decks) token by token: words
+// exactly, each number within `rel` of its own magnitude.
+void expect_same_text(const fs::path& a, const fs::path& b, double rel) {
+  SCOPED_TRACE(a.string());
+  const std::regex number(R"([-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?)");
+  auto split = [&](const std::string& text, std::string& words, std::vector<double>& nums) {
+    for (std::sregex_iterator it(text.begin(), text.end(), number), end; it != end; ++it)
+      nums.push_back(std::stod(it->str()));
+    words = std::regex_replace(text, number, "#");
+  };
+  std::string wa, wb;
+  std::vector<double> na, nb;
+  split(slurp(a), wa, na);
+  split(slurp(b), wb, nb);
+  ASSERT_FALSE(wa.empty()) << "empty file";
+  EXPECT_EQ(wa, wb) << "the files differ in more than numbers";
+  ASSERT_EQ(na.size(), nb.size());
+  std::size_t worst = 0;
+  double worst_rel = 0;
+  for (std::size_t i = 0; i < na.size(); ++i) {
+    const double d = std::abs(na[i] - nb[i]);
+    const double r = d == 0 ? 0 : d / std::max(std::abs(na[i]), std::abs(nb[i]));
+    if (r > worst_rel) worst_rel = r, worst = i;
+  }
+  EXPECT_LE(worst_rel, rel) << "number " << worst << ": " << na[worst] << " vs " << nb[worst];
+}
+
+// A CSV file with a header, column by column: |a - b| <= rel max(|a|, |b|) + abs.
+struct Tolerance {
+  double rel = 0, abs = 0;
+};
+void expect_same_csv(const fs::path& a, const fs::path& b,
+                     const std::map<std::string, Tolerance>& tolerances) {
+  SCOPED_TRACE(a.string());
+  auto rows = [](const fs::path& p) {
+    std::vector<std::vector<std::string>> out;
+    std::istringstream in(slurp(p));
+    std::string line;
+    while (std::getline(in, line)) {
+      std::vector<std::string> cells;
+      std::istringstream ls(line);
+      std::string c;
+      while (std::getline(ls, c, ',')) cells.push_back(c);
+      out.push_back(cells);
+    }
+    return out;
+  };
+  const auto ra = rows(a), rb = rows(b);
+  ASSERT_GE(ra.size(), 2u) << "no data rows";
+  ASSERT_EQ(ra.size(), rb.size());
+  EXPECT_EQ(ra[0], rb[0]) << "headers differ";
+  for (std::size_t i = 1; i < ra.size(); ++i) {
+    ASSERT_EQ(ra[i].size(), ra[0].size());
+    ASSERT_EQ(rb[i].size(), ra[0].size());
+    for (std::size_t j = 0; j < ra[0].size(); ++j) {
+      const auto t = tolerances.find(ra[0][j]);
+      if (t == tolerances.end()) {
+        EXPECT_EQ(ra[i][j], rb[i][j]) << "row " << i << ", column " << ra[0][j];
+        continue;
+      }
+      const double x = std::stod(ra[i][j]), y = std::stod(rb[i][j]);
+      EXPECT_LE(std::abs(x - y), t->second.rel * std::max(std::abs(x), std::abs(y)) + t->second.abs)
+          << "row " << i << ", column " << ra[0][j] << ": " << x << " vs " << y;
+    }
+  }
+}
+
+// JSON values: the same structure, strings and integers exactly, reals within kRel.
+void expect_same_json(const nlohmann::json& a, const nlohmann::json& b, const std::string& key) {
+  SCOPED_TRACE(key);
+  if (a.is_number_float() || b.is_number_float()) {
+    ASSERT_TRUE(a.is_number() && b.is_number()) << a << " vs " << b;
+    const double x = a.get<double>(), y = b.get<double>();
+    EXPECT_LE(std::abs(x - y), kRel * std::max(std::abs(x), 1e-300)) << x << " vs " << y;
+  } else if (a.is_array() && b.is_array()) {
+    ASSERT_EQ(a.size(), b.size());
+    for (std::size_t i = 0; i < a.size(); ++i) expect_same_json(a[i], b[i], key);
+  } else if (a.is_object() && b.is_object()) {
+    ASSERT_EQ(a.size(), b.size()) << a << " vs " << b;
+    for (const auto& [k, v] : a.items()) {
+      ASSERT_TRUE(b.contains(k)) << k;
+      expect_same_json(v, b[k], key + "." + k);
+    }
+  } else {
+    EXPECT_EQ(a, b);
+  }
 }
 
 TEST_F(Workflow, QuickstartRunsThenSkipsEveryStageThenForceRerunsAll) {
@@ -345,30 +450,41 @@ TEST_F(Workflow, MakefileGivesTheSameFilesAsTheWorkflow) {
                             dir_ / "make.log", dir_ / "make.log");
   ASSERT_EQ(m, 0) << slurp(dir_ / "make.log");
   const fs::path a = dir_ / "wf", b = dir_ / "make";
-  // Fractures and mapped grid: every dataset bit for bit.
+  // Fractures and mapped grid: every dataset (see kRel).
   EXPECT_GE(expect_same_datasets(a / "frac" / "result.h5", b / "frac" / "result.h5"), 20u);
   EXPECT_GE(expect_same_datasets(a / "map" / "grid.h5", b / "map" / "grid.h5"), 5u);
   // summary.json records paths and times: compare the fields that describe the results.
   const auto sa = nlohmann::json::parse(slurp(a / "frac" / "summary.json"));
   const auto sb = nlohmann::json::parse(slurp(b / "frac" / "summary.json"));
   for (const char* k : {"particles", "bonds", "broken_bonds", "events", "fractures", "seed",
-                        "scene_sha256", "mass_balance_relative_error", "wellbores"})
-    EXPECT_EQ(sa.value(k, nlohmann::json()), sb.value(k, nlohmann::json())) << "frac " << k;
+                        "scene_sha256", "effects", "elastic", "wellbores", "flow_steps"}) {
+    EXPECT_TRUE(sa.contains(k)) << "frac summary.json has no " << k;
+    expect_same_json(sa.value(k, nlohmann::json()), sb.value(k, nlohmann::json()),
+                     std::string("frac.") + k);
+  }
   const auto ma = nlohmann::json::parse(slurp(a / "map" / "summary.json"));
   const auto mb = nlohmann::json::parse(slurp(b / "map" / "summary.json"));
   for (const char* k :
-       {"cells", "fracture_cells", "fracture_transmissibility_error", "fracture_pore_volume_m3"})
-    EXPECT_EQ(ma.value(k, nlohmann::json()), mb.value(k, nlohmann::json())) << "map " << k;
-  // The OpenFOAM case and the Darcy run's results: byte for byte.
-  for (const char* f : {"0/K", "0/p", "0/porosity", "constant/wells", "system/controlDict"})
-    EXPECT_EQ(slurp(a / "map" / "openfoam" / f), slurp(b / "map" / "openfoam" / f)) << f;
-  EXPECT_EQ(slurp(a / "map" / "eclipse" / "QUICKSTART.DATA"),
-            slurp(b / "map" / "eclipse" / "QUICKSTART.DATA"));
-  for (const char* f : {"wells.csv", "balance.csv"}) {
-    const fs::path pa = a / "darcy" / "case" / "postProcessing" / f;
-    ASSERT_TRUE(fs::exists(pa)) << pa;
-    EXPECT_EQ(slurp(pa), slurp(b / "darcy" / "case" / "postProcessing" / f)) << f;
+       {"cells", "fracture_cells", "fracture_transmissibility_error", "fracture_pore_volume_m3"}) {
+    EXPECT_TRUE(ma.contains(k)) << "map summary.json has no " << k;
+    expect_same_json(ma.value(k, nlohmann::json()), mb.value(k, nlohmann::json()),
+                     std::string("map.") + k);
   }
+  // The OpenFOAM case and the Eclipse deck the mapper wrote.
+  for (const char* f : {"0/K", "0/p", "0/porosity", "constant/wells", "constant/polyMesh/owner",
+                        "constant/polyMesh/points", "system/controlDict", "system/fvSolution"})
+    expect_same_text(a / "map" / "openfoam" / f, b / "map" / "openfoam" / f, kRel);
+  expect_same_text(a / "map" / "eclipse" / "QUICKSTART.DATA",
+                   b / "map" / "eclipse" / "QUICKSTART.DATA", kRel);
+  // The Darcy run's results. The solver iterates to a 1e-10 residual, so inputs that differ
+  // at 1e-14 may end after a different number of iterations: measured 6e-8 apart in the
+  // rates and 6e-8 in the mass-balance relative error (a small difference of large numbers).
+  const fs::path pa = a / "darcy" / "case" / "postProcessing",
+                 pb = b / "darcy" / "case" / "postProcessing";
+  expect_same_csv(pa / "wells.csv", pb / "wells.csv", {{"rate", {1e-6, 0}}});
+  expect_same_csv(
+      pa / "balance.csv", pb / "balance.csv",
+      {{"accumulation", {1e-6, 0}}, {"injected", {1e-6, 0}}, {"relative_error", {0, 1e-6}}});
 }
 
 }  // namespace
