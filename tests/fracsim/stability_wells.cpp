@@ -1,0 +1,164 @@
+// Wells, clusters and stages (DESIGN 3.5) in hard cases: every run ends without NaN, every
+// step conserves fluid to round-off (1e-8), the volumes the clusters took add up to what
+// was pumped, and a cluster takes fluid only while its stage pumps. Cases: the quickstart
+// (two clusters, one stage), two sequential stages with fixed and with free shut-in, an
+// open-hole well, a 1e12 fracture/matrix conductance contrast (1 nD matrix), S_hmin/S_Hmax =
+// 0.98 and an 800 cP fluid, on a ~3 000-particle block.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <numeric>
+#include <string>
+
+#include "common/fs.hpp"
+#include "fracsim/run.hpp"
+
+using namespace fracsim;
+
+namespace {
+
+RunResult run_text(const std::string& text, const std::string& name) {
+  Scene s = parse_scene(text, name);
+  RunOptions o;
+  o.cache_dir = "-";
+  o.quiet = true;
+  return simulate(s, o);
+}
+
+// A 10 m x 10 m block with a well along x at y = 2 m and clusters at x = 3.5 and 6.5 m.
+std::string block(const std::string& stress, const std::string& fluid, const std::string& perm,
+                  const std::string& completion, const std::string& stages,
+                  const std::string& cluster_stages, const std::string& shut_in,
+                  const std::string& end) {
+  return "seed: 3\n"
+         "domain: {width: 10 m, height: 10 m, thickness: 1 m}\n"
+         "particles: {r_min: 0.08 m, r_max: 0.12 m}\n"
+         "rock: {youngs_modulus: 40 GPa, poisson_ratio: 0.2, permeability: " +
+         perm +
+         ", porosity: 0.1,\n"
+         "       critical_strain: {mean: 3.0e-4, sd: 3.0e-5},\n"
+         "       critical_rotation: {mean: 0.005 rad, sd: 0.0005 rad}}\n"
+         "stress: " +
+         stress + "\nfluid: {viscosity: " + fluid +
+         "}\n"
+         "flow: {residual_aperture: 10 um}\n"
+         "wells:\n"
+         "  - name: W\n"
+         "    from: [1.5 m, 2 m]\n"
+         "    to: [8.5 m, 2 m]\n"
+         "    completion: " +
+         completion +
+         "\n"
+         "    perforation_length: 1.5 m\n"
+         "    shut_in: " +
+         shut_in +
+         "\n"
+         "    clusters:\n"
+         "      - {at: [3.5 m, 2 m], stage: " +
+         cluster_stages.substr(0, 1) +
+         "}\n"
+         "      - {at: [6.5 m, 2 m], stage: " +
+         cluster_stages.substr(1, 1) + "}\n    stages:\n" + stages + "time: {end: " + end +
+         ", step: 0.1 s, max_step: 1 s}\n"
+         "output: {snapshot_every: 0}\n";
+}
+
+const std::string kOneStage = "      - {start: 0 s, end: 30 s, rate: 2.0e-4 m^3/s}\n";
+const std::string kTwoStages =
+    "      - {start: 0 s, end: 15 s, rate: 2.0e-4 m^3/s}\n"
+    "      - {start: 15 s, end: 30 s, rate: 2.0e-4 m^3/s}\n";
+const std::string kStress = "{s_hmin: 5 MPa, s_hmax: 8 MPa}";
+
+// The checks every run owes.
+void expect_sound(const RunResult& r, const char* what, bool clusters_take_all = true) {
+  ASSERT_FALSE(r.wellbores.empty()) << what;
+  const WellboreSeries& w = r.wellbores.back();
+  ASSERT_FALSE(w.pressure.empty()) << what;
+  for (double v : w.pressure) ASSERT_TRUE(std::isfinite(v)) << what;
+  for (double v : r.pore_pressure) ASSERT_TRUE(std::isfinite(v)) << what;
+  for (int k = 0; k < r.u.size(); ++k) ASSERT_TRUE(std::isfinite(r.u[k])) << what;
+  EXPECT_LE(r.max_mass_balance_error, 1e-8) << what;
+  EXPECT_LE(r.cumulative_mass_balance_error, 1e-8) << what;
+  // The clusters together took what was pumped (the wellbore has no storage of its own);
+  // an open-hole wall takes a share too.
+  double taken = 0;
+  for (std::size_t c = 0; c < w.cluster_rate.size(); ++c)
+    for (std::size_t k = 0; k < w.time.size(); ++k)
+      taken += w.cluster_rate[c][k] * (w.time[k] - (k ? w.time[k - 1] : 0.0));
+  if (clusters_take_all)
+    EXPECT_NEAR(taken, w.injected, 1e-9 * w.injected) << what;
+  else
+    EXPECT_LE(taken, w.injected * (1 + 1e-9)) << what;
+  const double peak = *std::max_element(w.pressure.begin(), w.pressure.end());
+  std::printf(
+      "%-22s %5zu particles, %3zu breaks, %3ld steps (%ld cuts), peak %.4g MPa, final %.4g "
+      "MPa, mass balance %.1e, clusters took",
+      what, r.packing.size(), r.events.size(), r.flow_steps, r.time_step_cuts, peak / 1e6,
+      w.pressure.back() / 1e6, r.max_mass_balance_error);
+  for (std::size_t c = 0; c < w.cluster_rate.size(); ++c) {
+    double v = 0;
+    for (std::size_t k = 0; k < w.time.size(); ++k)
+      v += w.cluster_rate[c][k] * (w.time[k] - (k ? w.time[k - 1] : 0.0));
+    std::printf(" %.3g", v / w.injected);
+  }
+  std::printf(" of %.3g m3\n", w.injected);
+}
+
+}  // namespace
+
+TEST(Wells, QuickstartBreaksDownAndSplitsTheRate) {
+  const std::string text = common::read_file(FRACPIPE_SOURCE_DIR "/cases/quickstart.yaml");
+  const RunResult r = run_text(text, "quickstart.yaml");
+  expect_sound(r, "quickstart");
+  const WellboreSeries& w = r.wellbores.at(0);
+  ASSERT_EQ(w.cluster_rate.size(), 2u);
+  const auto peak = std::max_element(w.pressure.begin(), w.pressure.end());
+  EXPECT_LT(peak - w.pressure.begin(), static_cast<long>(w.pressure.size()) - 1);
+  EXPECT_LT(w.pressure.back(), 0.5 * *peak);  // breakdown: the pressure falls after the peak
+  EXPECT_GT(r.events.size(), 10u);
+  const auto& fr = r.summary.at("fractures");
+  ASSERT_EQ(fr.size(), 2u);
+  long broken = 0;
+  for (const auto& f : fr) broken += f.at("broken_bonds").get<long>();
+  EXPECT_GT(broken, 10);
+}
+
+TEST(Wells, SequentialStagesFixedAndFree) {
+  for (const char* shut : {"fixed", "free"}) {
+    const RunResult r = run_text(
+        block(kStress, "10 cP", "100 nD", "cemented", kTwoStages, "01", shut, "30 s"), shut);
+    expect_sound(r, shut);
+    const WellboreSeries& w = r.wellbores.at(0);
+    // Stage 0 feeds cluster 0 only until 15 s, stage 1 cluster 1 only after.
+    for (std::size_t k = 0; k < w.time.size(); ++k) {
+      if (w.time[k] <= 15 + 1e-9)
+        EXPECT_EQ(w.cluster_rate[1][k], 0.0) << shut << " t = " << w.time[k];
+      else
+        EXPECT_EQ(w.cluster_rate[0][k], 0.0) << shut << " t = " << w.time[k];
+    }
+    const bool has_15 =
+        std::any_of(w.time.begin(), w.time.end(), [](double t) { return std::abs(t - 15) < 1e-9; });
+    EXPECT_TRUE(has_15) << "the steps land on the stage change";
+  }
+}
+
+TEST(Wells, OpenHoleWellLeaksThroughItsWall) {
+  const RunResult r = run_text(
+      block(kStress, "10 cP", "100 nD", "open_hole", kOneStage, "00", "free", "30 s"), "open");
+  expect_sound(r, "open hole", false);
+}
+
+TEST(Wells, ExtremeContrastStressRatioAndViscosity) {
+  const RunResult a = run_text(
+      block(kStress, "10 cP", "1 nD", "cemented", kOneStage, "00", "free", "30 s"), "contrast");
+  expect_sound(a, "1 nD matrix");
+  const RunResult b = run_text(block("{s_hmin: 7.84 MPa, s_hmax: 8 MPa}", "10 cP", "100 nD",
+                                     "cemented", kOneStage, "00", "free", "30 s"),
+                               "ratio");
+  expect_sound(b, "S_hmin/S_Hmax 0.98");
+  const RunResult c = run_text(
+      block(kStress, "800 cP", "100 nD", "cemented", kOneStage, "00", "free", "30 s"), "visc");
+  expect_sound(c, "800 cP");
+}
