@@ -1,13 +1,13 @@
 # Chapter 6, Table 6.1 Case 8: k = 1000 nD, phi = 0.10, Shmin/SHmax = 0.9; model: planar
 # (model 2: their planar orthogonal equivalent). Fractures: STAND-IN file from standin_fractures.py (not fracsim; see README.md).
 # Tables 6.2/6.3: 200 ft x 200 ft x 200 ft, top 9000 ft, kz = 0.1 kx, fracture porosity 30%,
-# p_i 5500 psia, p_b 2800 psia, c_R 4e-6 1/psi @ 3550 psia, 42.1 API, 245 F, S_hc 84%, BHP 1000 psi (here 3000 psi, see README.md).
-# Resolution here: 40 x 40 x 4 cells (5 ft x 5 ft x 50 ft).
+# p_i 5500 psia, p_b 2800 psia, c_R 4e-6 1/psi @ 3550 psia, 42.1 API, 245 F, S_hc 84%, BHP 1000 psi.
+# Resolution here: 40 x 40 x 2 cells (5 ft x 5 ft x 100 ft).
 fractures:
   file: out/standin_sr09.h5
   min_aperture: 20 um
   porosity: 0.3
-grid: {nx: 40, ny: 40, nz: 4, extent: [200 ft, 200 ft], dz: 50 ft}
+grid: {nx: 40, ny: 40, nz: 2, extent: [200 ft, 200 ft], dz: 100 ft}
 matrix:
   permeability: 1000 nD
   kz_ratio: 0.1
@@ -21,5 +21,5 @@ output: {openfoam: false, eclipse: true, case_name: CASE8_PLANAR}
 black_oil: {top: 9000 ft, initial_pressure: 5500 psi, bubble_point: 2800 psi, api: 42.1,
             temperature_degF: 245, rock_compressibility: 4e-6 1/psi,
             rock_reference_pressure: 3550 psi, water_saturation: 0.16}
-well: {bhp: 3000 psi, at: [102.5 ft, 102.5 ft]}
+well: {bhp: 1000 psi, at: [102.5 ft, 102.5 ft]}
 schedule: {steps: 20, step: 73 d}

@@ -2,10 +2,11 @@
 """Plots of the chapter 6 study: per case, oil recovery factor and average reservoir
 pressure vs time for model 1 (nonplanar, zigzag) and model 2 (planar equivalent).
 
-Reads OPM's summary through the `summary` tool (opm-common). The mapper's deck asks for
-FOPT and FPR but not FOIP, so the initial oil in place is taken from the first
-"Currently in place" field-totals table of flow's PRT file (the t = 0 report).
-RF = FOPT / OIP(t=0). Writes figures/caseN.png and RESULTS.md.
+Reads OPM's summary through the `summary` tool (opm-common). RF = FOPT / FOIP(t=0), both
+from OPM's summary: the summary starts at flow's first time step, not at t = 0, and the deck
+has no VAPOIL, so the oil in place at t = 0 is FOIP + FOPT at any time; it is taken at the
+first step, its constancy over the run is checked (printed) and it is compared with the
+t = 0 field-totals table of flow's PRT file. Writes figures/caseN.png and RESULTS.md.
 """
 import os
 import re
@@ -44,8 +45,11 @@ def load(n, model):
     base = os.path.join(run, f"CASE{n}_{model.upper()}")
     if not os.path.exists(base + ".UNSMRY"):
         return None
-    d = summary(base, ["TIME", "FOPT", "FPR"])
-    oip = initial_oip(base + ".PRT")
+    d = summary(base, ["TIME", "FOPT", "FPR", "FOIP"])
+    total = [a + b for a, b in zip(d["FOIP"], d["FOPT"])]
+    oip = total[0]
+    d["oil_balance"] = max(abs(t / oip - 1) for t in total)
+    d["prt_vs_foip"] = initial_oip(base + ".PRT") / oip - 1
     d["TIME"] = [0.0] + d["TIME"]
     d["FOPT"] = [0.0] + d["FOPT"]
     d["FPR"] = [d["FPR"][0]] + d["FPR"]
@@ -85,18 +89,25 @@ def main():
         p = lambda d: "n/a" if d is None else f"{d['FPR'][-1]:.0f}"
         e = lambda d: "n/a" if d is None else f"{np.interp(0.25 * 365.25, d['TIME'], d['RF']):.2f}"
         trend = "n/a" if m1 is None or m2 is None else ("yes" if m1["RF"][-1] < m2["RF"][-1] else "NO")
-        rows.append(f"| {n} | {k} | {phi} | {sr} | {e(m1)} | {e(m2)} | {f(m1)} | {f(m2)} | {p(m1)} | {p(m2)} | {trend} |")
+        o = lambda d: "n/a" if d is None else f"{d['OIP']:.0f}"
+        rows.append(f"| {n} | {k} | {phi} | {sr} | {o(m1)} | {o(m2)} | {e(m1)} | {e(m2)} | {f(m1)} | {f(m2)} | {p(m1)} | {p(m2)} | {trend} |")
+        for model in ("nonplanar", "planar"):
+            d = res[model]
+            if d is not None:
+                print(f"case{n}_{model}: FOIP(0) {d['OIP']:.1f} STB, max |FOIP+FOPT - FOIP(0)| / FOIP(0) "
+                      f"{d['oil_balance']:.1e}, PRT t=0 table vs FOIP(0) {d['prt_vs_foip']:+.1e}, "
+                      f"well shut: {d['shut']}")
     yrs = "?"
     d = load(1, "planar")
     if d:
         yrs = f"{d['TIME'][-1] / 365.25:.1f}"
     with open(os.path.join(HERE, "RESULTS.md"), "w") as f:
         f.write("# Chapter 6 study: results (STAND-IN fractures, not fracsim output)\n\n"
-                f"Final values after {yrs} years. RF = FOPT / oil in place at t = 0 (from the PRT; "
-                "the deck has no FOIP). FPR in psia. Written by plot.py; see README.md for the "
-                "set-up and caveats.\n\n"
-                "| case | k (nD) | phi (%) | Shmin/SHmax | RF@3 months model 1 (%) | RF@3 months model 2 (%) | RF model 1 nonplanar (%) | RF model 2 planar (%) "
-                "| FPR model 1 | FPR model 2 | final RF model 1 < model 2? |\n|---|---|---|---|---|---|---|---|---|---|---|\n")
+                f"Final values after {yrs} years. RF = FOPT / FOIP(t=0), both from OPM's summary "
+                "(FOIP(0) = FOIP + FOPT, constant over each run; see plot.py). FPR in psia, BHP "
+                "1000 psi (Table 6.3). Written by plot.py; see README.md for the set-up and caveats.\n\n"
+                "| case | k (nD) | phi (%) | Shmin/SHmax | FOIP(0) model 1 (STB) | FOIP(0) model 2 (STB) | RF@3 months model 1 (%) | RF@3 months model 2 (%) | RF model 1 nonplanar (%) | RF model 2 planar (%) "
+                "| FPR model 1 | FPR model 2 | final RF model 1 < model 2? |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n")
         f.write("\n".join(rows) + "\n")
     print("\n".join(rows))
 

@@ -1,6 +1,9 @@
 #!/usr/bin/env bash
 # Chapter 6 production study: stand-in fractures -> mapper -> OPM Flow -> plots.
 # Usage: cases/ch6/run_all.sh [BUILD_DIR]   (from anywhere; default BUILD_DIR = <repo>/build)
+# flow runs with --enable-well-operability-check=false: at Table 6.3's 1000 psi BHP (below
+# the 2800 psi bubble point) OPM's operability check otherwise shuts PROD within days,
+# when the fracture cells at the well fall to near the BHP with free gas (README.md).
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 repo="$(cd "$here/../.." && pwd)"
@@ -17,7 +20,8 @@ for n in 1 2 3 4 5 6 7 8; do
     rm -rf "$out/$c"
     "$mapper" run "$here/$c.yaml" --out "$out/$c" >"$out/$c.mapper.log" 2>&1
     t0=$(date +%s)
-    if flow "$out/$c/eclipse/$name.DATA" "--output-dir=$out/$c/eclipse/run" >"$out/$c.flow.log" 2>&1; then
+    if flow "$out/$c/eclipse/$name.DATA" "--output-dir=$out/$c/eclipse/run" \
+        --enable-well-operability-check=false >"$out/$c.flow.log" 2>&1; then
       echo "$c: flow ok in $(( $(date +%s) - t0 )) s"
     else
       echo "$c: flow FAILED (see $out/$c.flow.log)" >&2
