@@ -244,3 +244,44 @@ TEST_F(QueueTest, TerminatedParentLeavesNoOrphans) {
   EXPECT_FALSE(alive(grandchild)) << "job's child " << grandchild << " outlived the queue";
   EXPECT_NE(slurp(j.log).find("stopped by signal 15"), std::string::npos) << slurp(j.log);
 }
+
+namespace {
+volatile sig_atomic_t g_caller_saw = 0;
+extern "C" void caller_handler(int sig) {
+  g_caller_saw = sig;
+}
+}  // namespace
+
+TEST_F(QueueTest, CallersOwnHandlerRunsAndRunThrows) {
+  // With a SIGINT handler of the caller's (e.g. a main that checkpoints), the queue stops
+  // its jobs, the caller's handler runs, and run() throws RunError instead of the process
+  // dying. Exit codes of the forked child: 3 = as expected, 4 = no exception, 5 = handler
+  // not called, 6 = the job still running.
+  const auto sh = script("long.sh", "echo $$ > job.pid; exec sleep 30");
+  const auto j = job("long", sh);
+  const pid_t parent = ::fork();
+  ASSERT_GE(parent, 0);
+  if (parent == 0) {
+    struct sigaction sa {};
+    sa.sa_handler = caller_handler;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, nullptr);
+    try {
+      assim::make_queue({})->run({j});
+      ::_exit(4);
+    } catch (const common::RunError& e) {
+      if (g_caller_saw != SIGINT) ::_exit(5);
+      const pid_t job_pid = std::stoi(slurp(fs::path(j.workdir) / "job.pid"));
+      ::_exit(alive(job_pid) ? 6 : 3);
+    }
+  }
+  const fs::path pid_file = fs::path(j.workdir) / "job.pid";
+  for (int i = 0; i < 500 && (!fs::exists(pid_file) || fs::file_size(pid_file) == 0); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  ASSERT_TRUE(fs::exists(pid_file));
+  ASSERT_EQ(::kill(parent, SIGINT), 0);
+  int status = 0;
+  ASSERT_EQ(::waitpid(parent, &status, 0), parent);
+  ASSERT_TRUE(WIFEXITED(status)) << "status " << status;
+  EXPECT_EQ(WEXITSTATUS(status), 3);
+}
