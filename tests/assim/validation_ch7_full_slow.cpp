@@ -1,0 +1,26 @@
+// [validation, slow] Seed section 7.4.1.2 at full size: cases/ch7/accurate.yaml (200
+// members, 100 daily updates, 100 days of forecast, members as processes on the local
+// queue). Same criteria as validation_ch7.cpp for the accurate fracture knowledge.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <iostream>
+
+#include "assim/driver.hpp"
+
+namespace fs = std::filesystem;
+
+TEST(Ch7ValidationFull, AccurateKnowledge) {
+  const std::string out = (fs::temp_directory_path() / "assim_validation_ch7_full").string();
+  fs::remove_all(out);
+  const auto s = assim::run_case(std::string(FRACPIPE_SOURCE_DIR) + "/cases/ch7/accurate.yaml", out,
+                                 std::string(FRACPIPE_BINARY_DIR) + "/assim/assim");
+  const auto& h = s["hypotheses"][0];
+  std::cout << "data_rms " << s["data_rms_initial"] << " -> " << h["rms"] << "; open error "
+            << h["open_fracture_error_initial"] << " -> " << h["open_fracture_error_final"]
+            << "; parameter_rms " << s["parameter_rms_initial"] << " -> "
+            << s["parameter_rms_final"] << "\n";
+  EXPECT_LE(h["open_fracture_error_final"].get<double>(),
+            0.5 * h["open_fracture_error_initial"].get<double>());
+  EXPECT_LT(h["rms"].get<double>(), s["data_rms_initial"].get<double>());
+}
