@@ -126,6 +126,7 @@ TEST_F(QueueTest, TimeoutKillsTheWholeProcessGroup) {
   EXPECT_TRUE(out[0].timed_out);
   EXPECT_EQ(out[0].exit_code, 128 + SIGTERM);
   EXPECT_EQ(out[0].attempts, 1);
+  std::printf("timed-out attempt: %.3f s in the queue, %.3f s wall\n", out[0].seconds, wall);
   EXPECT_LT(wall, 5.0);  // 0.5 s timeout + kill; far below the 30 s sleep
   EXPECT_NE(out[0].message.find("timed out"), std::string::npos) << out[0].message;
   const pid_t child = std::stoi(slurp(dir_ / "slow" / "child.pid"));
