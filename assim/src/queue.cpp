@@ -167,7 +167,7 @@ class LocalQueue : public Queue {
   // Starts the next attempt of job i; false when it could not start (outcome final).
   bool start(const Job& job, JobOutcome& out, std::vector<Running>& running, std::size_t i);
   void stop_all(std::vector<Running>& running, const std::vector<Job>& jobs,
-                std::vector<JobOutcome>& out, int sig);
+                std::vector<JobOutcome>& out, const std::string& why);
 
   QueueOptions options_;
 };
@@ -213,7 +213,7 @@ bool LocalQueue::start(const Job& job, JobOutcome& out, std::vector<Running>& ru
 }
 
 void LocalQueue::stop_all(std::vector<Running>& running, const std::vector<Job>& jobs,
-                          std::vector<JobOutcome>& out, int sig) {
+                          std::vector<JobOutcome>& out, const std::string& why) {
   for (auto& r : running) common::kill_group(r.pid, SIGTERM);
   const auto t0 = Clock::now();
   bool killed = false;
@@ -225,8 +225,7 @@ void LocalQueue::stop_all(std::vector<Running>& running, const std::vector<Job>&
         JobOutcome& o = out[it->job];
         o.exit_code = code;
         o.seconds = seconds_since(it->start);
-        o.message = "job " + jobs[it->job].name + ": stopped by signal " + std::to_string(sig) +
-                    " to the queue (log: " + o.log + ")";
+        o.message = "job " + jobs[it->job].name + ": stopped by " + why + " (log: " + o.log + ")";
         append_line(o.log, "[fracpipe queue] " + o.message);
         it = running.erase(it);
       } else {
@@ -256,56 +255,62 @@ std::vector<JobOutcome> LocalQueue::run(const std::vector<Job>& jobs) {
   while (!pending.empty() || !running.empty()) {
     if (const int sig = SignalGuard::pending()) {
       const std::size_t n = running.size();
-      stop_all(running, jobs, out, sig);
+      stop_all(running, jobs, out, "signal " + std::to_string(sig) + " to the queue");
       guard.finish(sig, std::to_string(n) + " running job(s) stopped");
     }
-    while (running.size() < width && !pending.empty()) {
-      const std::size_t i = pending.front();
-      pending.pop_front();
-      start(jobs[i], out[i], running, i);
-    }
-    bool progressed = false;
-    for (auto it = running.begin(); it != running.end();) {
-      JobOutcome& o = out[it->job];
-      const Job& job = jobs[it->job];
-      if (common::has_exited(it->pid)) {
-        common::kill_group(it->pid, SIGKILL);  // what the job left behind ends with it
-        const int code = common::wait_program(it->pid);
-        o.exit_code = code;
-        o.seconds = seconds_since(it->start);
-        o.timed_out = it->timed_out;
-        o.ok = code == 0 && !it->timed_out;
-        std::string end = it->timed_out ? "timed out after " + fmt_seconds(options_.timeout_s)
-                                        : "exit code " + std::to_string(code);
-        append_line(o.log, "[fracpipe queue] " + job.name + " attempt " +
-                               std::to_string(o.attempts) + " ended: " + end + " after " +
-                               fmt_seconds(o.seconds));
-        if (o.ok) {
-          o.message.clear();
-        } else if (o.attempts <= options_.retries) {
-          pending.push_back(it->job);
-        } else {
-          o.message = "job " + job.name + " failed after " + std::to_string(o.attempts) +
-                      " attempt(s); last: " + end + " (log: " + o.log + ")";
-        }
-        it = running.erase(it);
-        progressed = true;
-        continue;
+    try {
+      while (running.size() < width && !pending.empty()) {
+        const std::size_t i = pending.front();
+        pending.pop_front();
+        start(jobs[i], out[i], running, i);
       }
-      if (options_.timeout_s > 0) {
-        if (!it->timed_out && seconds_since(it->start) > options_.timeout_s) {
-          it->timed_out = true;
-          it->term_sent = true;
-          it->term_time = Clock::now();
-          common::kill_group(it->pid, SIGTERM);
-        } else if (it->term_sent && seconds_since(it->term_time) > options_.kill_grace_s) {
-          common::kill_group(it->pid, SIGKILL);
-          it->term_sent = false;
+      bool progressed = false;
+      for (auto it = running.begin(); it != running.end();) {
+        JobOutcome& o = out[it->job];
+        const Job& job = jobs[it->job];
+        if (common::has_exited(it->pid)) {
+          common::kill_group(it->pid, SIGKILL);  // what the job left behind ends with it
+          const int code = common::wait_program(it->pid);
+          o.exit_code = code;
+          o.seconds = seconds_since(it->start);
+          o.timed_out = it->timed_out;
+          o.ok = code == 0 && !it->timed_out;
+          std::string end = it->timed_out ? "timed out after " + fmt_seconds(options_.timeout_s)
+                                          : "exit code " + std::to_string(code);
+          append_line(o.log, "[fracpipe queue] " + job.name + " attempt " +
+                                 std::to_string(o.attempts) + " ended: " + end + " after " +
+                                 fmt_seconds(o.seconds));
+          if (o.ok) {
+            o.message.clear();
+          } else if (o.attempts <= options_.retries) {
+            pending.push_back(it->job);
+          } else {
+            o.message = "job " + job.name + " failed after " + std::to_string(o.attempts) +
+                        " attempt(s); last: " + end + " (log: " + o.log + ")";
+          }
+          it = running.erase(it);
+          progressed = true;
+          continue;
         }
+        if (options_.timeout_s > 0) {
+          if (!it->timed_out && seconds_since(it->start) > options_.timeout_s) {
+            it->timed_out = true;
+            it->term_sent = true;
+            it->term_time = Clock::now();
+            common::kill_group(it->pid, SIGTERM);
+          } else if (it->term_sent && seconds_since(it->term_time) > options_.kill_grace_s) {
+            common::kill_group(it->pid, SIGKILL);
+            it->term_sent = false;
+          }
+        }
+        ++it;
       }
-      ++it;
+      if (!progressed) sleep_s(0.005);
+    } catch (const std::exception& e) {
+      // the queue itself broke (e.g. waitpid failed): no job may outlive it
+      stop_all(running, jobs, out, std::string("a queue error: ") + e.what());
+      throw;
     }
-    if (!progressed) sleep_s(0.005);
   }
   return out;
 }
