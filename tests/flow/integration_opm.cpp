@@ -312,6 +312,31 @@ TEST(OpmFlow, Spe1RestartFromStepZeroReproducesTheRun) {
   fs::remove_all(dir);
 }
 
+// SPE9 (INCLUDE files, three TSTEP blocks with well changes between them): a restart deck
+// written into another folder is accepted by flow (dry run: parsed and set up, not run).
+TEST(OpmFlow, Spe9RestartDeckIsAcceptedByFlow) {
+  if (!have_flow()) GTEST_SKIP() << "flow not installed (Debian's libopm-simulators-bin)";
+  const std::string dir = temp_dir("restart-spe9");
+  const std::string deck = copy_deck("spe9", "SPE9.DATA", "", dir + "/deck");
+  flow::opm::CellState state;
+  const std::size_t cells = 24 * 25 * 15;
+  state.pressure.assign(cells, 3600.0);
+  state.swat.assign(cells, 0.2);
+  state.sgas.assign(cells, 0.0);
+  state.rs.assign(cells, 1.39);
+  state.report_step = 2;
+  const std::string out = dir + "/elsewhere/SPE9R.DATA";
+  flow::opm::write_restart_deck(deck, out, state);
+  const std::string text = common::read_file(out);
+  EXPECT_EQ(text.find("\nEQUIL"), std::string::npos);
+  EXPECT_NE(text.find("INCLUDE\n '" + dir + "/deck/"), std::string::npos);
+  const std::string log = dir + "/dry-run.log";
+  const int status = common::run_program(
+      {"flow", out, "--output-dir=" + dir + "/out", "--enable-dry-run=true"}, log);
+  EXPECT_EQ(status, 0) << common::read_file(log);
+  fs::remove_all(dir);
+}
+
 TEST(OpmFlow, RestartDeckChecksTheState) {
   const std::string dir = temp_dir("restart-bad");
   const std::string deck = spe1_two_years(dir + "/deck");
