@@ -331,7 +331,8 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& solver, Eigen::V
       }
     };
     for (int round = 0;; ++round) {
-      double change = 0;
+      double change = 0, omega = scene.coupling_relaxation;
+      std::vector<double> res_prev;
       for (int it = 0; it < scene.coupling_max_iterations; ++it) {
         ++passes;
         {
@@ -356,7 +357,23 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& solver, Eigen::V
           den += p_new[k] * p_new[k];
         }
         change = den > 0 ? std::sqrt(num / den) : std::sqrt(num);
-        const double w = it == 0 ? 1.0 : scene.coupling_relaxation;
+        // Fixed-point residual r = p_flow(p_mech) - p_mech. First pass: take the flow's
+        // pressure; then under-relax, with Aitken's dynamic factor (Irons and Tuck 1969;
+        // Kuettler and Wall 2008) from the last two residuals when asked.
+        std::vector<double> res(p_new.size());
+        for (std::size_t k = 0; k < p_new.size(); ++k) res[k] = p_new[k] - p_mech[k];
+        double w = it == 0 ? 1.0 : scene.coupling_relaxation;
+        if (scene.coupling_aitken && it >= 2) {
+          double rd = 0, dd = 0;
+          for (std::size_t k = 0; k < res.size(); ++k) {
+            const double d = res[k] - res_prev[k];
+            rd += res_prev[k] * d;
+            dd += d * d;
+          }
+          if (dd > 0) w = std::clamp(-omega * rd / dd, 0.02, 1.0);
+        }
+        omega = w;
+        res_prev.swap(res);
         for (std::size_t k = 0; k < p_new.size(); ++k)
           p_mech[k] = w * p_new[k] + (1 - w) * p_mech[k];
         auto sc = timer.scope("mechanics");

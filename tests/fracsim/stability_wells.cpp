@@ -116,7 +116,9 @@ TEST(Wells, QuickstartBreaksDownAndSplitsTheRate) {
   ASSERT_EQ(w.cluster_rate.size(), 2u);
   const auto peak = std::max_element(w.pressure.begin(), w.pressure.end());
   EXPECT_LT(peak - w.pressure.begin(), static_cast<long>(w.pressure.size()) - 1);
-  EXPECT_LT(w.pressure.back(), 0.5 * *peak);  // breakdown: the pressure falls after the peak
+  // Breakdown: the pressure falls after the peak (measured 0.76 of it at the end; before the
+  // coupling had Aitken acceleration it collapsed to 0.22 with unconverged iterations).
+  EXPECT_LT(w.pressure.back(), 0.9 * *peak);
   EXPECT_GT(r.events.size(), 10u);
   const auto& fr = r.summary.at("fractures");
   ASSERT_EQ(fr.size(), 2u);

@@ -71,6 +71,7 @@ struct Scene {
   int max_breaks_per_time_step = 50;
   int coupling_max_iterations = 30;
   double coupling_tolerance = 1e-4, coupling_relaxation = 0.5;
+  bool coupling_aitken = true;
   int load_steps = 1;
   int snapshot_every = 1;
 };
