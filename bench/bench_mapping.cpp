@@ -4,6 +4,8 @@
 //   F1  straight, 60 m at 30 degrees to x through (48.7, 51.3) m (one segment),
 //   F2  curved, a 140-degree arc of radius 25 m centred at (50.4, 100.3) m, cut into 48
 //       segments (its mid-point (50.4, 75.3) m is the lowest point),
+//   F3  nonplanar, DEM-like: ~290 segments of 0.25 m wiggling about a 10-degree axis,
+//       tapered aperture with a pinch (nonplanar() below); end-to-end T only,
 //
 // aperture b = 0.1 mm, conductivity C = b^3 / 12, matrix 1e-15 m^2, porosity 0.1 (F1's
 // dimensionless conductivity C / (k_m L / 2) = 2.8: finite, so production depends on it).
@@ -90,6 +92,28 @@ std::vector<mapper::Segment> curved() {
   return v;
 }
 
+// F3: a DEM-like nonplanar fracture, 0.25 m segments (fracsim's bond scale) wiggling +-35
+// degrees about a 10-degree axis from (12, 8) m, 60 m along the axis, aperture tapering
+// from kB at the middle to 0.4 kB at the ends with a pinch (0.2 kB, C / 125) over 1 m at a
+// third of its length: it exercises the per-cell series combination of many segments.
+std::vector<mapper::Segment> nonplanar() {
+  std::vector<mapper::Segment> v;
+  const double th = 10 * M_PI / 180, dev = 35 * M_PI / 180, l = 0.25;
+  const int m = static_cast<int>(60 / (l * std::cos(dev)));
+  double x = 12, y = 8;
+  for (int k = 0; k < m; ++k) {
+    const double a = th + (k % 2 ? -dev : dev);
+    mapper::Segment s = segment(x, y, x + l * std::cos(a), y + l * std::sin(a));
+    s.aperture = kB * (0.4 + 0.6 * std::sin(M_PI * (k + 0.5) / m));
+    if (std::abs(k - m / 3) < 2) s.aperture = 0.2 * kB;
+    s.conductivity = mapper::parallel_plate_conductivity(s.aperture);
+    v.push_back(s);
+    x = s.x1;
+    y = s.y1;
+  }
+  return v;
+}
+
 mapper::GridSpec spec(int n) {
   mapper::GridSpec g;
   g.nx = g.ny = n;
@@ -151,9 +175,9 @@ Transmissibility end_to_end(const std::vector<mapper::Segment>& f, const mapper:
   const mapper::MapResult m = mapper::map_zigzag(f, g, tight, o);
   Transmissibility t;
   t.mapper = m.transmissibility_error;
-  double len = 0;
-  for (const auto& s : f) len += s.length();
-  t.exact = f.front().conductivity * g.dz * g.nz / len;
+  double res = 0;  // series resistance sum(l / C) of the polyline
+  for (const auto& s : f) res += s.length() / s.conductivity;
+  t.exact = g.dz * g.nz / res;
   flow::Fluid fl;
   fl.viscosity = 1e-3;
   fl.total_compressibility = 1e-12;
@@ -186,7 +210,7 @@ Transmissibility end_to_end(const std::vector<mapper::Segment>& f, const mapper:
 struct Row {
   int n = 0;
   long cells = 0, frac_cells = 0;
-  Transmissibility tr[4];  // F1, F2 corrected; F1, F2 uncorrected
+  Transmissibility tr[6];  // F1, F2 corrected; F1, F2 uncorrected; F3 corrected, uncorrected
   double pv_err = 0;
   double map_s = 0;
   Production on, off;
@@ -213,7 +237,7 @@ int main(int argc, char** argv) {
     }
   }
   std::printf("load %s\n", load().c_str());
-  const auto f1 = straight(), f2 = curved();
+  const auto f1 = straight(), f2 = curved(), f3 = nonplanar();
   std::vector<mapper::Segment> both = f1;
   both.insert(both.end(), f2.begin(), f2.end());
   mapper::MapOptions on, off;
@@ -228,6 +252,8 @@ int main(int argc, char** argv) {
     r.tr[1] = end_to_end(f2, g, on);
     r.tr[2] = end_to_end(f1, g, off);
     r.tr[3] = end_to_end(f2, g, off);
+    r.tr[4] = end_to_end(f3, g, on);
+    r.tr[5] = end_to_end(f3, g, off);
     auto t0 = Clock::now();
     const mapper::MapResult m = mapper::map_zigzag(both, g, matrix(), on);
     r.map_s = since(t0);
@@ -243,16 +269,16 @@ int main(int argc, char** argv) {
   std::printf(
       "\n| n | dx (m) | frac cells | T err F1 | T err F2 | T err uncorr. F1 / F2 | "
       "map | flow | cum F1 (m^3) | vs finest | cum F2 (m^3) | vs finest | "
-      "uncorr. vs finest F1 / F2 |\n");
-  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+      "uncorr. vs finest F1 / F2 | T err F3 (uncorr.) |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   std::ofstream out(csv);
   out << "n,dx,cells,fracture_cells,terr_f1,terr_f2,terr_f1_raw,terr_f2_raw,"
          "mapper_terr_f1,mapper_terr_f2,mapper_terr_f1_raw,mapper_terr_f2_raw,balance_max,"
          "pv_err,map_s,flow_s,cum_f1,cum_f2,err_f1,err_f2,cum_f1_raw,cum_f2_raw,err_f1_raw,"
-         "err_f2_raw\n";
+         "err_f2_raw,terr_f3,terr_f3_raw,mapper_terr_f3\n";
   for (const Row& r : rows) {
-    double te[4], bal = 0;
-    for (int k = 0; k < 4; ++k) {
+    double te[6], bal = 0;
+    for (int k = 0; k < 6; ++k) {
       te[k] = r.tr[k].flow / r.tr[k].exact - 1;
       bal = std::max(bal, r.tr[k].balance);
     }
@@ -260,15 +286,15 @@ int main(int argc, char** argv) {
     const double e1r = r.off.q1 / ref.on.q1 - 1, e2r = r.off.q2 / ref.on.q2 - 1;
     std::printf(
         "| %d | %.4g | %ld | %+.4f | %+.4f | %+.3f / %+.3f | %.4f s | %.3f s | %.4g | "
-        "%+.4f | %.4g | %+.4f | %+.4f / %+.4f |\n",
+        "%+.4f | %.4g | %+.4f | %+.4f / %+.4f | %+.4f (%+.3f) |\n",
         r.n, kSide / r.n, r.frac_cells, te[0], te[1], te[2], te[3], r.map_s, r.on.seconds, r.on.q1,
-        e1, r.on.q2, e2, e1r, e2r);
+        e1, r.on.q2, e2, e1r, e2r, te[4], te[5]);
     out << r.n << ',' << kSide / r.n << ',' << r.cells << ',' << r.frac_cells;
     for (int k = 0; k < 4; ++k) out << ',' << te[k];
     for (int k = 0; k < 4; ++k) out << ',' << r.tr[k].mapper;
     out << ',' << bal << ',' << r.pv_err << ',' << r.map_s << ',' << r.on.seconds << ',' << r.on.q1
         << ',' << r.on.q2 << ',' << e1 << ',' << e2 << ',' << r.off.q1 << ',' << r.off.q2 << ','
-        << e1r << ',' << e2r << '\n';
+        << e1r << ',' << e2r << ',' << te[4] << ',' << te[5] << ',' << r.tr[4].mapper << '\n';
   }
   std::printf("\nload %s; CSV %s\n", load().c_str(), csv.c_str());
 }
