@@ -36,6 +36,8 @@ def main():
     ax[0].loglog(dx, col("terr_f2"), "s-", color="C1", label="T end-to-end, F2 (curved)")
     ax[0].loglog(dx, col("terr_f1_raw"), "o:", color="C0", label="T, F1, no path correction")
     ax[0].loglog(dx, col("terr_f2_raw"), "s:", color="C1", label="T, F2, no path correction")
+    if "terr_f3" in rows[0]:
+        ax[0].loglog(dx, col("terr_f3"), "D-", color="C4", label="T end-to-end, F3 (DEM-like, wiggling)")
     # production errors are against the finest grid, which is therefore left out
     ax[0].loglog(dx[1:], col("err_f1", True), "^--", color="C2", label="cum. prod. F1 vs finest")
     ax[0].loglog(dx[1:], col("err_f2", True), "v--", color="C3", label="cum. prod. F2 vs finest")
