@@ -14,8 +14,9 @@
 // rank-1 updates 0.45-0.55 ms per column in batches of 48-3000 columns; solve + residual +
 // balance 18-25 ms. Opening one fracture throat costs 3 columns (its conductance, the
 // storage of its two pores). Break-even is ~2000 columns at this size and lower on small
-// lattices, so the default policy is adaptive: update while (columns x measured time per
-// column) < half the measured refactorisation time, else refactor.
+// lattices. The default policy updates while the columns are fewer than half that share of
+// the unknowns (n / 200, at least 16), else refactors; it does not use measured times, so
+// the same scene gives the same bits on any machine and load.
 #include "fracsim/flow_lattice.hpp"
 
 #include <cholmod.h>
@@ -577,8 +578,11 @@ int FlowSolver::update_factor(double dt_inv) {
     add(free_index_[k], -1, dt_inv * (s - factored_g_[slot]));
   }
   const double cols = static_cast<double>(up.size() + down.size());
-  if (opt_.max_rank1_updates >= 0 ? cols > opt_.max_rank1_updates
-                                  : cols * seconds_per_update_ > 0.5 * seconds_per_factor_)
+  // Adaptive: a fixed share of the unknowns (half the break-even measured above, n / 100 at
+  // 2e5 pores), not the measured times, which would make the choice, and the last bits of
+  // the result, depend on the machine's load (same seed, same result).
+  const double adaptive_limit = std::max(16.0, 0.005 * static_cast<double>(unknowns_));
+  if (opt_.max_rank1_updates >= 0 ? cols > opt_.max_rank1_updates : cols > adaptive_limit)
     return -1;
   const auto t0 = std::chrono::steady_clock::now();
   const std::size_t n = unknowns_;

@@ -164,3 +164,16 @@ TEST(Wells, ExtremeContrastStressRatioAndViscosity) {
       block(kStress, "800 cP", "100 nD", "cemented", kOneStage, "00", "free", "30 s"), "visc");
   expect_sound(c, "800 cP");
 }
+
+// Same seed, same result: two runs of the same coupled scene agree bit for bit (the solver
+// chooses between factor updates and refactorisation by counts, not timings).
+TEST(Wells, SameSceneSameBits) {
+  const std::string text =
+      block(kStress, "10 cP", "100 nD", "cemented", kOneStage, "00", "free", "20 s");
+  const RunResult a = run_text(text, "a"), b = run_text(text, "b");
+  ASSERT_EQ(a.u.size(), b.u.size());
+  for (int k = 0; k < a.u.size(); ++k) ASSERT_EQ(a.u[k], b.u[k]) << k;
+  ASSERT_EQ(a.pore_pressure, b.pore_pressure);
+  ASSERT_EQ(a.wellbores.at(0).pressure, b.wellbores.at(0).pressure);
+  ASSERT_EQ(a.events.size(), b.events.size());
+}

@@ -146,9 +146,9 @@ struct FlowSolverOptions {
   // Conductance and storage changes since the last factorisation are applied as rank-1
   // updates of the LDL' factor when there are at most this many (one per changed throat,
   // one per pore whose fracture volume changed); otherwise the matrix is refactored
-  // numerically (same symbolic analysis). -1: adaptive, update while the expected update
-  // time (measured per column) is below half the measured refactorisation time.
-  // 0: never update. See the measurement in flow_lattice.cpp.
+  // numerically (same symbolic analysis). -1: adaptive, update while the columns are fewer
+  // than max(16, unknowns / 200) (half the break-even measured in flow_lattice.cpp; a count,
+  // not a timing, so results do not depend on the machine's load). 0: never update.
   int max_rank1_updates = -1;
   // Numeric refactorisation supernodal LL' (then converted to simplicial LDL' so it can be
   // updated) instead of simplicial LDL'; measured slower here, so off.
