@@ -8,6 +8,8 @@ add_library(assim_lib ${ASSIM_SOURCES})
 target_include_directories(assim_lib PUBLIC include)
 target_link_libraries(assim_lib PUBLIC common flow_lib Eigen3::Eigen)
 target_compile_options(assim_lib PRIVATE -Wall -Wextra)
+target_compile_definitions(assim_lib PRIVATE
+  ASSIM_PLOT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/plot_assim.py")
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
   add_executable(assim main.cpp)
   target_link_libraries(assim PRIVATE assim_lib CLI11::CLI11)

@@ -568,6 +568,15 @@ class Driver {
     w.close();
     common::write_json_atomic(out.path("summary.json"), s);
     out.commit();
+    if (c_.figures) {
+      // Figures are a view of assim.h5, made after it is complete; a failure is reported,
+      // not fatal (the results stand without them).
+      fs::create_directories(dir_ + "/figures");
+      const int rc = common::run_program(
+          {"/usr/bin/python3", ASSIM_PLOT_SCRIPT, dir_ + "/assim.h5", dir_ + "/figures"},
+          dir_ + "/figures/plot.log");
+      if (rc != 0) spdlog::warn("figures failed (exit {}); see {}/figures/plot.log", rc, dir_);
+    }
     spdlog::info("done: best hypothesis {} (rms {:.3g}), by consistency {}", s["best_hypothesis"],
                  rms_h[best], s["best_by_consistency"]);
     return s;
