@@ -5,8 +5,8 @@ pressure vs time for model 1 (nonplanar, zigzag) and model 2 (planar equivalent)
 Reads OPM's summary through the `summary` tool (opm-common). RF = FOPT / FOIP(t=0), both
 from OPM's summary: the summary starts at flow's first time step, not at t = 0, and the deck
 has no VAPOIL, so the oil in place at t = 0 is FOIP + FOPT at any time; it is taken at the
-first step, its constancy over the run is checked (printed) and it is compared with the
-t = 0 field-totals table of flow's PRT file. Writes figures/caseN.png and RESULTS.md.
+first step, its constancy over the run is checked (printed). flow's PRT "Originally in
+place" is FOIP after the first time step (printed for comparison, not used). Writes figures/caseN.png and RESULTS.md.
 """
 import os
 import re
@@ -32,11 +32,14 @@ def summary(base, keys):
     return {k: list(c) for k, c in zip(keys, cols)}
 
 
-def initial_oip(prt):
+def originally_in_place(prt):
+    """The PRT's "Originally in place" oil total (STB). OPM takes it after its first time
+    step (it equals FOIP there), i.e. after the well's first production: it is printed for
+    comparison, not used."""
     with open(prt) as f:
         for line in f:
-            if line.startswith(":Currently   in place"):
-                return float(line.split(":")[2].split()[2])  # oil total, STB
+            if line.startswith(":Originally  in place"):
+                return float(line.split(":")[2].split()[2])
     raise RuntimeError(f"{prt}: no field-totals table")
 
 
@@ -49,7 +52,8 @@ def load(n, model):
     total = [a + b for a, b in zip(d["FOIP"], d["FOPT"])]
     oip = total[0]
     d["oil_balance"] = max(abs(t / oip - 1) for t in total)
-    d["prt_vs_foip"] = initial_oip(base + ".PRT") / oip - 1
+    d["prt_vs_foip"] = originally_in_place(base + ".PRT") / oip - 1
+    d["first_step"] = (d["TIME"][0], d["FOPT"][0])
     d["TIME"] = [0.0] + d["TIME"]
     d["FOPT"] = [0.0] + d["FOPT"]
     d["FPR"] = [d["FPR"][0]] + d["FPR"]
@@ -95,7 +99,8 @@ def main():
             d = res[model]
             if d is not None:
                 print(f"case{n}_{model}: FOIP(0) {d['OIP']:.1f} STB, max |FOIP+FOPT - FOIP(0)| / FOIP(0) "
-                      f"{d['oil_balance']:.1e}, PRT t=0 table vs FOIP(0) {d['prt_vs_foip']:+.1e}, "
+                      f"{d['oil_balance']:.1e}, PRT 'originally in place' vs FOIP(0) {d['prt_vs_foip']:+.1e} "
+                      f"(FOPT at the first step, t = {d['first_step'][0]:.3f} d: {d['first_step'][1]:.0f} STB), "
                       f"well shut: {d['shut']}")
     yrs = "?"
     d = load(1, "planar")
@@ -109,6 +114,10 @@ def main():
                 "| case | k (nD) | phi (%) | Shmin/SHmax | FOIP(0) model 1 (STB) | FOIP(0) model 2 (STB) | RF@3 months model 1 (%) | RF@3 months model 2 (%) | RF model 1 nonplanar (%) | RF model 2 planar (%) "
                 "| FPR model 1 | FPR model 2 | final RF model 1 < model 2? |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n")
         f.write("\n".join(rows) + "\n")
+        # The hand-written reading of the table (why the trend does or does not appear).
+        disc = os.path.join(HERE, "discussion.md")
+        if os.path.exists(disc):
+            f.write("\n" + open(disc).read())
     print("\n".join(rows))
 
 
