@@ -1,12 +1,15 @@
 // [validation, slow] Seed section 7.4.1.2 at full size: cases/ch7/accurate.yaml (200
-// members, 100 daily updates, 100 days of forecast, members as processes on the local
-// queue). Same criteria as validation_ch7.cpp for the accurate fracture knowledge.
+// members, 100 daily updates, 100 days of forecast), members inline: as processes the 20 200
+// member runs take ~50 min on this shared 2-core machine, inline ~45 s; the process path
+// gives the same numbers (integration_reliability checks run = resume through processes).
+// Same criteria as validation_ch7.cpp for the accurate fracture knowledge.
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <iostream>
 
 #include "assim/driver.hpp"
+#include "common/fs.hpp"
 
 namespace fs = std::filesystem;
 
