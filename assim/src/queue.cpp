@@ -16,7 +16,6 @@
 #include <fstream>
 #include <map>
 #include <mutex>
-#include <optional>
 #include <set>
 #include <sstream>
 
@@ -457,6 +456,7 @@ long SlurmQueue::submit(const fs::path& batch, const std::vector<std::size_t>& i
     if (e > k) array += "-" + std::to_string(ids[e]);
     k = e + 1;
   }
+  if (options_.width > 0) array += "%" + std::to_string(options_.width);  // throttle
   std::vector<std::string> argv = {"sbatch",
                                    "--parsable",
                                    "--array=" + array,
@@ -550,7 +550,8 @@ std::vector<JobOutcome> SlurmQueue::run(const std::vector<Job>& jobs) {
       ++out[i].attempts;
     }
     std::size_t left = tasks.size();
-    std::optional<Clock::time_point> failing_since;
+    bool failing = false;  // scontrol did not answer
+    Clock::time_point failing_since;
     while (left > 0) {
       if (const int sig = SignalGuard::pending()) {
         cancel(array_id, "");
@@ -571,8 +572,9 @@ std::vector<JobOutcome> SlurmQueue::run(const std::vector<Job>& jobs) {
       if (status != 0 && !purged) {
         // a busy or restarting slurmctld answers late or not at all: keep polling for a
         // while before giving up on the batch
-        if (!failing_since) failing_since = Clock::now();
-        if (seconds_since(*failing_since) < kControllerPatienceS) continue;
+        if (!failing) failing_since = Clock::now();
+        failing = true;
+        if (seconds_since(failing_since) < kControllerPatienceS) continue;
         try {
           cancel(array_id, "");
         } catch (const common::RunError&) {
@@ -581,7 +583,7 @@ std::vector<JobOutcome> SlurmQueue::run(const std::vector<Job>& jobs) {
                                " failed for " + fmt_seconds(kControllerPatienceS) + ": " + text +
                                " (batch folder " + batch_.string() + ")");
       }
-      failing_since.reset();
+      failing = false;
       std::istringstream lines(text);
       for (std::string line; std::getline(lines, line);) {
         long task_id = 0;

@@ -116,6 +116,7 @@ TEST_F(SlurmQueueTest, SmallEnsembleWithOneFlakyMember) {
   o.kind = "slurm";
   o.poll_s = 0.25;
   o.retries = 1;
+  o.width = 2;  // sbatch --array=0-5%2
   o.spool_dir = (dir_ / "spool").string();
   auto q = assim::make_queue(o);
   EXPECT_EQ(q->kind(), "slurm");

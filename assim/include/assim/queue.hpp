@@ -47,6 +47,8 @@ struct JobOutcome {
 struct QueueOptions {
   std::string kind = "local";  // "local" | "slurm"
   int width = 0;               // local: concurrent processes; 0 = hardware cores
+                               // slurm (added): > 0 = at most this many array tasks at
+                               // once (sbatch --array=...%width); 0 = no limit
   int retries = 1;             // extra attempts for a failed job (a program that cannot
                                // be started at all is not retried)
   double timeout_s = 0;        // per attempt; 0 = none
