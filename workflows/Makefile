@@ -3,10 +3,10 @@
 #   make -f workflows/Makefile                      # from the checkout's top folder
 #   make -f workflows/Makefile OUT=/tmp/qs BUILD=/path/to/build
 # Same stages and files as `workflow run workflows/quickstart.yaml`, folder for folder:
-# OUT/frac (fracsim), OUT/map (mapper), OUT/darcy/case (OpenFOAM run of the mapped case).
+# OUT/frac (fracsim), OUT/map (mapper), OUT/darcy/case (OpenFOAM run of the mapped case),
+# OUT/mask (the fractures on the EnKF's 20 x 20 grid), OUT/enkf (assim).
 # Make decides by modification times, so touching the scene reruns everything after it;
 # the workflow runner decides by content hashes (docs/workflows.md).
-# The assim stage is not here yet, as in the workflow (assim is being written).
 
 ROOT  := $(abspath $(dir $(lastword $(MAKEFILE_LIST)))/..)
 BUILD ?= $(ROOT)/build
@@ -16,13 +16,15 @@ override OUT := $(abspath $(OUT))
 FRACSIM := $(BUILD)/fracsim/fracsim
 MAPPER  := $(BUILD)/mapper/mapper
 SOLVER  := $(BUILD)/flow/fracpipeDarcyFoam
+ASSIM   := $(BUILD)/assim/assim
+ASSIM_CASE := $(ROOT)/workflows/quickstart_assim.yaml
 SCENE   := $(ROOT)/cases/injection_small.yaml
 MAP     := $(ROOT)/cases/mapper/quickstart_map.yaml
 export WM_PROJECT_DIR ?= /usr/share/openfoam
 
 .PHONY: all clean
-all: $(OUT)/darcy/case/postProcessing/wells.csv
-	@echo "outputs: $(OUT)/frac $(OUT)/map $(OUT)/darcy"
+all: $(OUT)/darcy/case/postProcessing/wells.csv $(OUT)/enkf/summary.json
+	@echo "outputs: $(OUT)/frac $(OUT)/map $(OUT)/darcy $(OUT)/mask $(OUT)/enkf"
 
 # fracsim writes through DIR/.partial-<pid> and renames at the end: result.h5 only
 # appears complete.
@@ -45,6 +47,24 @@ $(OUT)/darcy/case/postProcessing/wells.csv: $(OUT)/map/grid.h5 $(SOLVER)
 	$(SOLVER) -case $(OUT)/darcy.tmp/case > $(OUT)/darcy.tmp/log.fracpipeDarcyFoam 2>&1 || \
 	  { tail -20 $(OUT)/darcy.tmp/log.fracpipeDarcyFoam; rm -rf $(OUT)/darcy.tmp; exit 1; }
 	rm -rf $(OUT)/darcy && mv $(OUT)/darcy.tmp $(OUT)/darcy
+
+# The same fractures on the EnKF's one-layer 20 x 20 grid, no simulator decks.
+$(OUT)/mask.yaml: $(MAP)
+	@mkdir -p $(OUT)
+	sed -e 's|^\(  file:\).*|\1 $(OUT)/frac/result.h5|' \
+	    -e 's|^grid: .*|grid: {nx: 20, ny: 20, nz: 1, extent: [12 m, 12 m], dz: 1 m}|' \
+	    -e 's|^output: .*|output: {openfoam: false, eclipse: false}|' $(MAP) > $@.tmp && mv $@.tmp $@
+
+$(OUT)/mask/grid.h5: $(OUT)/mask.yaml $(OUT)/frac/result.h5 $(MAPPER)
+	$(MAPPER) run $(OUT)/mask.yaml --out $(OUT)/mask
+
+# The EnKF case with its first hypothesis' mask pointed at that grid.
+$(OUT)/enkf.yaml: $(ASSIM_CASE)
+	@mkdir -p $(OUT)
+	sed 's|mask: set-by-the-workflow.h5|mask: $(OUT)/mask/grid.h5|' $(ASSIM_CASE) > $@.tmp && mv $@.tmp $@
+
+$(OUT)/enkf/summary.json: $(OUT)/enkf.yaml $(OUT)/mask/grid.h5 $(ASSIM)
+	$(ASSIM) run $(OUT)/enkf.yaml --out $(OUT)/enkf --quiet
 
 clean:
 	rm -rf $(OUT)

@@ -1,13 +1,14 @@
 # Quickstart pipeline (issue 6): a small injection scene -> fractures -> mapped grid ->
-# OpenFOAM Darcy run of the mapped case.
+# OpenFOAM Darcy run of the mapped case; and the fractures' mask on a coarse grid -> EnKF
+# with a small ensemble (workflows/quickstart_assim.yaml).
 #   build/workflows/workflow run workflows/quickstart.yaml
 # Outputs under out/quickstart-workflow/ (relative to this file: ../out/...), one folder
 # per stage, logs in logs/. A second run skips every stage that is up to date.
 #
 # The scene is cases/injection_small.yaml, the one cases/mapper/quickstart_map.yaml was
-# made for (12 m x 12 m plan view, 10 um residual aperture). cases/quickstart.yaml is a
-# 30 m x 30 m dry pressurised-crack scene that the map's 12 m grid does not cover.
-description: injection scene -> fractures -> mapped grid -> OpenFOAM Darcy run
+# made for (12 m x 12 m plan view, 10 um residual aperture; about 2 s). cases/quickstart.yaml
+# (16 m x 16 m, two perforation clusters, about 20 s) is larger than the map's 12 m grid.
+description: injection scene -> fractures -> mapped grid -> OpenFOAM Darcy run; mask -> EnKF
 out: ../out/quickstart-workflow
 stages:
   frac:
@@ -31,10 +32,24 @@ stages:
       - [cp, -r, "${stages.map.out}/openfoam", "${out}/case"]
       - ["${bin.fracpipeDarcyFoam}", -case, "${out}/case"]
     outputs: [case/postProcessing/wells.csv, case/postProcessing/balance.csv]
-  # TODO (issue 6, deliverable 2): the EnKF stage with a small ensemble, once `assim run`
-  # exists (assim/ is being written). It will look like:
-  #   assim:
-  #     kind: assim
-  #     config: ../cases/assim/quickstart.yaml     (does not exist yet)
-  #     set: {...: ${stages.map.out}/openfoam}
-  #     inputs: ["${stages.map.out}/openfoam"]
+  mask:
+    kind: mapper
+    description: the same fractures on the EnKF's 20 x 20 one-layer grid (its fracture mask)
+    config: ../cases/mapper/quickstart_map.yaml
+    set:
+      fractures.file: ${stages.frac.out}/result.h5
+      grid.nx: 20
+      grid.ny: 20
+      grid.nz: 1
+      grid.dz: 1 m
+      output.openfoam: false
+      output.eclipse: false
+    inputs: ["${stages.frac.out}/result.h5"]
+  enkf:
+    kind: assim
+    description: EnKF with 20 members, hypotheses `mapped` (the mask) and `none`
+    config: quickstart_assim.yaml
+    set:
+      hypotheses.0.mask: ${stages.mask.out}/grid.h5
+    inputs: ["${stages.mask.out}/grid.h5"]
+    args: [--quiet]

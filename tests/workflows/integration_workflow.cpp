@@ -1,6 +1,6 @@
 // workflow run with the real executables (issue 6): the quickstart workflow runs
-// (fracsim -> mapper -> fracpipeDarcyFoam), a second run skips every stage, changing one
-// input's content reruns only what depends on it (touching without a change reruns
+// (fracsim -> mapper -> fracpipeDarcyFoam; mapper -> assim), a second run skips every stage,
+// changing one input's content reruns only what depends on it (touching without a change reruns
 // nothing), --force reruns all, a failing stage reports its exit status and log and stops
 // the stages after it, cycles and unknown references are located errors, and the example
 // Makefile gives the same files as the workflow.
@@ -33,6 +33,7 @@ namespace {
 const fs::path kSrc = FRACPIPE_SOURCE_DIR;
 const fs::path kBin = FRACPIPE_BINARY_DIR;
 const fs::path kWorkflow = kBin / "workflows" / "workflow";
+const char* const kQuickstartStages[] = {"frac", "map", "darcy", "mask", "enkf"};
 
 struct Result {
   int status = -1;
@@ -240,7 +241,7 @@ TEST_F(Workflow, QuickstartRunsThenSkipsEveryStageThenForceRerunsAll) {
   const std::string file = (kSrc / "workflows" / "quickstart.yaml").string();
   const Result first = workflow({"run", file, "--out", out.string()});
   ASSERT_EQ(first.status, 0) << first.out << first.err;
-  for (const char* s : {"frac", "map", "darcy"}) EXPECT_EQ(outcome(first, s), "ran") << s;
+  for (const char* s : kQuickstartStages) EXPECT_EQ(outcome(first, s), "ran") << s;
   EXPECT_TRUE(fs::exists(out / "frac" / "result.h5"));
   EXPECT_TRUE(fs::exists(out / "map" / "grid.h5"));
   EXPECT_TRUE(fs::exists(out / "map" / "openfoam" / "system" / "controlDict"));
@@ -250,7 +251,14 @@ TEST_F(Workflow, QuickstartRunsThenSkipsEveryStageThenForceRerunsAll) {
   const std::string csv = slurp(wells);
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 7) << csv;
   EXPECT_NE(csv.find("PROD,bhp"), std::string::npos) << csv;
-  for (const char* s : {"frac", "map", "darcy"}) {
+  // The EnKF ran its two hypotheses on the fracture mask and ranked them.
+  const auto enkf = nlohmann::json::parse(slurp(out / "enkf" / "summary.json"));
+  EXPECT_EQ(enkf.at("members"), 20);
+  EXPECT_EQ(enkf.at("cycles"), 12);
+  EXPECT_EQ(enkf.at("hypotheses").size(), 2u);
+  EXPECT_TRUE(enkf.at("best_hypothesis") == "mapped" || enkf.at("best_hypothesis") == "none");
+  EXPECT_TRUE(fs::exists(out / "enkf" / "assim.h5"));
+  for (const char* s : kQuickstartStages) {
     EXPECT_TRUE(fs::exists(out / "logs" / (std::string(s) + ".log"))) << s;
     EXPECT_TRUE(fs::exists(out / ".workflow" / (std::string(s) + ".json"))) << s;
   }
@@ -265,14 +273,14 @@ TEST_F(Workflow, QuickstartRunsThenSkipsEveryStageThenForceRerunsAll) {
   ::sleep(1);  // record times have a resolution of one second
   const Result second = workflow({"run", file, "--out", out.string()});
   ASSERT_EQ(second.status, 0) << second.out << second.err;
-  for (const char* s : {"frac", "map", "darcy"})
+  for (const char* s : kQuickstartStages)
     EXPECT_EQ(outcome(second, s), "skipped (up to date)") << s << "\n" << second.out;
   EXPECT_EQ(fs::last_write_time(out / "frac" / "result.h5"), mtime);
   EXPECT_EQ(record_time(out, "map"), t_map);
 
   const Result forced = workflow({"run", file, "--out", out.string(), "--force"});
   ASSERT_EQ(forced.status, 0) << forced.out << forced.err;
-  for (const char* s : {"frac", "map", "darcy"}) EXPECT_EQ(outcome(forced, s), "ran") << s;
+  for (const char* s : kQuickstartStages) EXPECT_EQ(outcome(forced, s), "ran") << s;
   EXPECT_NE(record_time(out, "map"), t_map);
 }
 
@@ -403,6 +411,34 @@ TEST_F(Workflow, FailingStageReportsItsLogAndStopsTheStagesAfterIt) {
   EXPECT_FALSE(fs::exists(dir_ / "out2" / "lazy"));
 }
 
+TEST_F(Workflow, OnlyRunsTheStageAndWhatItDependsOn) {
+  const fs::path file = write("wf.yaml",
+                              "stages:\n"
+                              "  a: {kind: command, run: [cp, wf.yaml, \"${out}/a.txt\"]}\n"
+                              "  b:\n"
+                              "    kind: command\n"
+                              "    run: [cp, \"${stages.a.out}/a.txt\", \"${out}/b.txt\"]\n"
+                              "  c: {kind: command, after: [b], run: [\"true\"]}\n"
+                              "  d: {kind: command, run: [\"true\"]}\n");
+  const std::string out = (dir_ / "out").string();
+  const Result r = workflow({"run", file.string(), "--out", out, "--only", "b"});
+  ASSERT_EQ(r.status, 0) << r.out << r.err;
+  EXPECT_EQ(outcome(r, "a"), "ran") << r.out;
+  EXPECT_EQ(outcome(r, "b"), "ran") << r.out;
+  EXPECT_EQ(outcome(r, "c"), "(absent)") << r.out;
+  EXPECT_EQ(outcome(r, "d"), "(absent)") << r.out;
+  EXPECT_EQ(slurp(dir_ / "out" / "b" / "b.txt"), slurp(file));
+  const Result all = workflow({"run", file.string(), "--out", out});
+  ASSERT_EQ(all.status, 0) << all.out << all.err;
+  EXPECT_EQ(outcome(all, "a"), "skipped (up to date)") << all.out;
+  EXPECT_EQ(outcome(all, "b"), "skipped (up to date)") << all.out;
+  EXPECT_EQ(outcome(all, "c"), "ran") << all.out;
+  EXPECT_EQ(outcome(all, "d"), "ran") << all.out;
+  const Result bad = workflow({"run", file.string(), "--out", out, "--only", "bb"});
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.err.find("wf.yaml: --only: unknown stage 'bb'"), std::string::npos) << bad.err;
+}
+
 TEST_F(Workflow, CyclesAndUnknownReferencesAreLocated) {
   const fs::path cyc = write("cycle.yaml",
                              "stages:\n"
@@ -453,6 +489,8 @@ TEST_F(Workflow, MakefileGivesTheSameFilesAsTheWorkflow) {
   // Fractures and mapped grid: every dataset (see kRel).
   EXPECT_GE(expect_same_datasets(a / "frac" / "result.h5", b / "frac" / "result.h5"), 20u);
   EXPECT_GE(expect_same_datasets(a / "map" / "grid.h5", b / "map" / "grid.h5"), 5u);
+  EXPECT_GE(expect_same_datasets(a / "mask" / "grid.h5", b / "mask" / "grid.h5"), 5u);
+  EXPECT_GE(expect_same_datasets(a / "enkf" / "assim.h5", b / "enkf" / "assim.h5"), 5u);
   // summary.json records paths and times: compare the fields that describe the results.
   const auto sa = nlohmann::json::parse(slurp(a / "frac" / "summary.json"));
   const auto sb = nlohmann::json::parse(slurp(b / "frac" / "summary.json"));
@@ -469,6 +507,14 @@ TEST_F(Workflow, MakefileGivesTheSameFilesAsTheWorkflow) {
     EXPECT_TRUE(ma.contains(k)) << "map summary.json has no " << k;
     expect_same_json(ma.value(k, nlohmann::json()), mb.value(k, nlohmann::json()),
                      std::string("map.") + k);
+  }
+  const auto ea = nlohmann::json::parse(slurp(a / "enkf" / "summary.json"));
+  const auto eb = nlohmann::json::parse(slurp(b / "enkf" / "summary.json"));
+  for (const char* k : {"members", "cycles", "failed_members", "data_rms_initial", "data_rms_final",
+                        "hypotheses", "best_hypothesis"}) {
+    EXPECT_TRUE(ea.contains(k)) << "enkf summary.json has no " << k;
+    expect_same_json(ea.value(k, nlohmann::json()), eb.value(k, nlohmann::json()),
+                     std::string("enkf.") + k);
   }
   // The OpenFOAM case and the Eclipse deck the mapper wrote.
   for (const char* f : {"0/K", "0/p", "0/porosity", "constant/wells", "constant/polyMesh/owner",

@@ -321,6 +321,16 @@ TEST(ApplyOverrides, SetsNestedKeysAndRefusesNonMaps) {
   EXPECT_TRUE(doc["output"]["openfoam"].as<bool>());
   EXPECT_EQ(doc["seed"].size(), 2u);
   EXPECT_EQ(doc["grid"]["nx"].as<int>(), 4);
+  YAML::Node list = YAML::Load("hypotheses: [{name: a}, {name: b, mask: old.h5}]\n");
+  workflows::apply_overrides(
+      list, {{"hypotheses.1.mask", YAML::Node("/new.h5")}, {"hypotheses.0.name", YAML::Node("c")}});
+  EXPECT_EQ(list["hypotheses"][1]["mask"].as<std::string>(), "/new.h5");
+  EXPECT_EQ(list["hypotheses"][0]["name"].as<std::string>(), "c");
+  EXPECT_EQ(list["hypotheses"].size(), 2u);
+  EXPECT_THROW(workflows::apply_overrides(list, {{"hypotheses.2.mask", YAML::Node("x")}}),
+               common::RunError);
+  EXPECT_THROW(workflows::apply_overrides(list, {{"hypotheses.first.mask", YAML::Node("x")}}),
+               common::RunError);
   try {
     workflows::apply_overrides(doc, {{"grid.nx.value", YAML::Node(3)}});
     FAIL() << "no error";
@@ -343,7 +353,7 @@ TEST(Load, TheShippedQuickstartIsValid) {
                                            opts("/tmp/wf-unit-q"));
   std::vector<std::string> order;
   for (auto i : wf.order) order.push_back(wf.stages[i].name);
-  EXPECT_EQ(order, (std::vector<std::string>{"frac", "map", "darcy"}));
+  EXPECT_EQ(order, (std::vector<std::string>{"frac", "map", "darcy", "mask", "enkf"}));
   EXPECT_EQ(wf.find("darcy")->run[1][0], "/bin-of-test/fracpipeDarcyFoam");
 }
 

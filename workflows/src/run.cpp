@@ -141,19 +141,41 @@ void apply_overrides(YAML::Node& doc, const std::vector<std::pair<std::string, Y
     while (std::getline(ss, part, '.')) parts.push_back(part);
     if (!doc.IsMap() && !doc.IsNull())
       throw common::RunError("set." + path + ": the configuration is not a map");
+    // A part that is a number indexes into a list ("hypotheses.0.mask").
+    const auto index = [](const std::string& part) -> long {
+      if (part.empty() || part.find_first_not_of("0123456789") != std::string::npos) return -1;
+      return std::stol(part);
+    };
     YAML::Node cur = doc;
     std::string so_far;
     for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
       so_far += (so_far.empty() ? "" : ".") + parts[i];
-      YAML::Node next = cur[parts[i]];
-      if (!next.IsDefined() || next.IsNull()) {
-        cur[parts[i]] = YAML::Node(YAML::NodeType::Map);
+      YAML::Node next;
+      if (cur.IsSequence()) {
+        const long k = index(parts[i]);
+        if (k < 0 || k >= static_cast<long>(cur.size()))
+          throw common::RunError("set." + path + ": '" + so_far + "': the list has " +
+                                 std::to_string(cur.size()) + " items (0-based index expected)");
+        next = cur[static_cast<std::size_t>(k)];
+      } else {
         next = cur[parts[i]];
-      } else if (!next.IsMap()) {
+        if (!next.IsDefined() || next.IsNull()) {
+          cur[parts[i]] = YAML::Node(YAML::NodeType::Map);
+          next = cur[parts[i]];
+        }
+      }
+      if (!next.IsMap() && !next.IsSequence())
         throw common::RunError("set." + path + ": '" + so_far +
                                "' is not a map in the configuration");
-      }
       cur.reset(next);
+    }
+    if (cur.IsSequence()) {
+      const long k = index(parts.back());
+      if (k < 0 || k >= static_cast<long>(cur.size()))
+        throw common::RunError("set." + path + ": the list has " + std::to_string(cur.size()) +
+                               " items (0-based index expected)");
+      cur[static_cast<std::size_t>(k)] = YAML::Clone(value);
+      continue;
     }
     cur[parts.back()] = YAML::Clone(value);
   }

@@ -341,7 +341,8 @@ const common::Schema& workflow_schema() {
              "Project kinds (required): the scene / map / assim YAML, relative to the workflow "
              "file. Its content is an input of the stage.");
     s.section(p + "set",
-              "Project kinds: overrides of the config, dotted key path -> value, e.g. "
+              "Project kinds: overrides of the config, dotted key path -> value (a number indexes "
+              "a list, 0-based: hypotheses.0.mask), e.g. "
               "`fractures.file: ${stages.frac.out}/result.h5`. The edited file is written to "
               "OUT/.workflow/config/NAME.yaml (relative paths left in it then start from there: "
               "override them with absolute paths or ${...}).");

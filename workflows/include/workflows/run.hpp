@@ -28,8 +28,9 @@ nlohmann::json to_json(const Fingerprint& f);
 std::string stale_reason(const nlohmann::json& record, const Fingerprint& now,
                          const std::string& outputs_sha256);
 
-// Applies `set` overrides (dotted key paths) to a YAML document; intermediate maps are
-// created. Throws common::RunError naming the key when a path runs through a non-map.
+// Applies `set` overrides (dotted key paths; a numeric part indexes a list, 0-based, e.g.
+// "hypotheses.0.mask") to a YAML document; missing intermediate maps are created. Throws
+// common::RunError naming the key when a path runs through a scalar or past a list's end.
 void apply_overrides(YAML::Node& doc, const std::vector<std::pair<std::string, YAML::Node>>& set);
 
 struct RunOptions {
