@@ -131,3 +131,31 @@ TEST(BlackOil, CorrelationsAreSane) {
 }
 
 }  // namespace
+
+namespace {
+
+// The deck's SUMMARY asks for what the chapter 6 study reads from OPM directly: recovery
+// factor FOPT / FOIP(0), FPR, FOPR, WBHP, WOPR.
+TEST(EclipseDeck, SummaryHasFoipAndTheStudysVectors) {
+  flow::Grid g;
+  g.nx = g.ny = 2;
+  g.nz = 1;
+  g.dx = g.dy = g.dz = 10;
+  g.kx.assign(4, 1e-15);
+  g.ky = g.kz = g.kx;
+  g.porosity.assign(4, 0.1);
+  g.fracture.assign(4, 0);
+  mapper::WellSpec w;
+  w.x = w.y = 5;
+  w.bhp = 1000 * 6894.757293168;
+  const std::string d = mapper::eclipse_deck(g, {}, w, {}, "t");
+  const auto a = d.find("SUMMARY\n"), b = d.find("SCHEDULE\n");
+  ASSERT_NE(a, std::string::npos);
+  ASSERT_NE(b, std::string::npos);
+  const std::string summary = d.substr(a, b - a);
+  for (const char* k : {"\nFOIP\n", "\nFOPT\n", "\nFOPR\n", "\nFPR\n", "\nWBHP\n", "\nWOPR\n"})
+    EXPECT_NE(summary.find(k), std::string::npos) << k;
+  EXPECT_NE(d.find("'BHP' 5* 1000 /"), std::string::npos);  // Table 6.3's 1000 psi, FIELD
+}
+
+}  // namespace
