@@ -175,6 +175,8 @@ TEST(OpmFlow, BadDeckIsARunErrorNamingTheLog) {
 // two different step sequences have errors of the same order, not the same size (measured
 // on 2026-12-13: restarted/capped = 0.35 (WBHP), 0.54 (FGOR), 0.13 (FPR), 1.7 (cell
 // pressure), 1.6 (cell SGAS, at the gas front next to the producer); docs/assim-queue.md).
+// For scale: OPM's own RESTART/SKIPREST of the same deck at the same step differs from the
+// base by 20 % (WBHP) and 39 % (FGOR), measured by hand, more than this restart does.
 namespace {
 
 constexpr double kStepFactor = 2.0;  // restart vs base within 2x (cap-10-days vs base)
