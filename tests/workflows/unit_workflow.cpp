@@ -2,6 +2,7 @@
 // files (located errors), ${...} substitution, dependency order and cycles, content hashes
 // and the up-to-date decision, config overrides, and the generated key reference in
 // docs/workflows.md.
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -280,6 +281,24 @@ TEST_F(TempDir, ContentHashSeesContentNamesAndStructureNotTimes) {
   EXPECT_EQ(workflows::content_hash((dir_ / "d" / "a.txt").string()),
             "8ed3f6ad685b959ead7022518e1af76cd816f8e8ec7ccdda1ed4018e8f2223f8");
   EXPECT_THROW(workflows::content_hash((dir_ / "none").string()), common::RunError);
+}
+
+TEST_F(TempDir, ProgramLookupPrefersFracpipeBinDirThenPath) {
+  write("bin/myprog", "#!/bin/sh\n");
+  fs::permissions(dir_ / "bin" / "myprog", fs::perms::owner_all);
+  write("bin/notexec", "x");
+  const char* old = std::getenv("FRACPIPE_BIN_DIR");
+  const std::string saved = old ? old : "";
+  ::setenv("FRACPIPE_BIN_DIR", (dir_ / "bin").c_str(), 1);
+  const auto lookup = workflows::default_program_lookup();
+  EXPECT_EQ(lookup("myprog").value_or(""), (dir_ / "bin" / "myprog").string());
+  EXPECT_FALSE(lookup("notexec")) << "not executable";
+  EXPECT_EQ(lookup("sh").value_or("").substr(0, 1), "/") << "found on PATH";
+  EXPECT_FALSE(lookup("no-such-program-anywhere"));
+  if (old)
+    ::setenv("FRACPIPE_BIN_DIR", saved.c_str(), 1);
+  else
+    ::unsetenv("FRACPIPE_BIN_DIR");
 }
 
 TEST(StaleReason, EachPartOfTheFingerprintCounts) {

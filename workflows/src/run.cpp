@@ -266,6 +266,7 @@ RunReport run_workflow(const Workflow& wf, const RunOptions& options, std::ostre
     }
 
     const auto t0 = std::chrono::steady_clock::now();
+    bool log_started = false;  // the log describes this attempt (not an earlier one)
     try {
       // The programs the stage starts, resolved.
       std::vector<std::vector<std::string>> commands;
@@ -361,6 +362,7 @@ RunReport run_workflow(const Workflow& wf, const RunOptions& options, std::ostre
                                                    std::string(e.c_str()) + "\n");
         }
         if (!is_project_kind(st.kind)) fs::create_directories(st.work);
+        log_started = true;
         std::ofstream(r.log, std::ios::trunc)
             << "# workflow stage " << st.name << " (" << st.kind << "), " << utc_now() << "\n";
         const std::string part_log = r.log + ".part";
@@ -411,9 +413,14 @@ RunReport run_workflow(const Workflow& wf, const RunOptions& options, std::ostre
     if (r.outcome == Outcome::kFailed) {
       std::error_code ec;
       fs::remove_all(st.work, ec);
-      err << "workflow: stage '" << st.name << "' failed: " << r.reason << "\n  log: " << r.log
-          << "\n";
-      if (fs::exists(r.log)) err << "  last lines of the log:\n" << tail(r.log, options.tail_lines);
+      err << "workflow: stage '" << st.name << "' failed: " << r.reason << "\n";
+      if (log_started) {
+        err << "  log: " << r.log << "\n";
+        if (fs::exists(r.log))
+          err << "  last lines of the log:\n" << tail(r.log, options.tail_lines);
+      } else {
+        err << "  (before any program of the stage started)\n";
+      }
     }
     outcome[st.name] = r.outcome;
     report.stages.push_back(r);
