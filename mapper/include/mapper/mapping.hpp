@@ -38,7 +38,11 @@
 // (transit length) / G, and a cell where the fracture only clips a corner has a transit
 // length larger than a S; averaged along a fracture this cancels, but a pinch that falls
 // in such a cell is over-charged (tests/mapper/verification_zigzag.cpp, curved fracture:
-// -4.6% with a pinch at 1 m cells, 0.08% without it).
+// -4.6% with a 1.6 m pinch at C x 0.027 and 1 m cells, 0.08% without it). A pinch shorter
+// than a cell that dominates the whole fracture's resistance (one 0.55 m segment at
+// C / 1000 on the same arc) is under-estimated by 39% at 1 m cells and 16% at 1/3 m (the
+// former arithmetic mean: +161% and +45%). Exact per cell would be G = (staircase transit
+// length) / R instead of a S / R; not done.
 //
 // Vertical direction: kz = C l / (dx dy), l the fracture length in the cell (flow along the
 // fracture plane, no staircase). Pore volume: the open volume b l h of each piece goes to
