@@ -40,8 +40,8 @@ class MapperPipeline : public ::testing::Test {
            "output: {openfoam: true, eclipse: true, case_name: SMALL}\n"
            "schedule: {steps: 4, step: 10 d}\n";
     status_ = common::run_program({(kBin / "mapper" / "mapper").string(), "run",
-                                 (dir_ / "map.yaml").string(), "--out", (dir_ / "out").string()},
-                                (dir_ / "mapper.log").string());
+                                   (dir_ / "map.yaml").string(), "--out", (dir_ / "out").string()},
+                                  (dir_ / "mapper.log").string());
   }
   static fs::path dir_;
   static int status_;
@@ -90,8 +90,8 @@ TEST_F(MapperPipeline, BadInputExitsTwoWritingNothing) {
   std::ofstream(dir_ / "bad.yaml") << "fractures: {file: fs/result.h5}\n"
                                       "grid: {nx: 30, ny: 30, extent: [1 m, 1 m]}\n";
   EXPECT_EQ(common::run_program({(kBin / "mapper" / "mapper").string(), "run",
-                               (dir_ / "bad.yaml").string(), "--out", (dir_ / "bad").string()},
-                              (dir_ / "bad.log").string()),
+                                 (dir_ / "bad.yaml").string(), "--out", (dir_ / "bad").string()},
+                                (dir_ / "bad.log").string()),
             2);
   EXPECT_FALSE(fs::exists(dir_ / "bad"));
   std::ifstream in(dir_ / "bad.log");
