@@ -376,4 +376,16 @@ TEST(Load, TheShippedQuickstartIsValid) {
   EXPECT_EQ(wf.find("darcy")->run[1][0], "/bin-of-test/fracpipeDarcyFoam");
 }
 
+TEST(Load, TheShippedChapter6WorkflowIsValid) {
+  const auto wf =
+      workflows::load_workflow(FRACPIPE_SOURCE_DIR "/workflows/ch6.yaml", opts("/tmp/wf-unit-6"));
+  ASSERT_EQ(wf.stages.size(), 33u);  // stand-ins + 8 cases x 2 models x (map, flow)
+  EXPECT_EQ(wf.stages[wf.order[0]].name, "standin");
+  const auto* f = wf.find("flow_case4_planar");
+  ASSERT_NE(f, nullptr);
+  EXPECT_EQ(f->depends, std::vector<std::string>{"map_case4_planar"});
+  EXPECT_EQ(wf.find("map_case4_planar")->set.at(0).second.as<std::string>(),
+            "/tmp/wf-unit-6/standin/standin_sr09.h5");
+}
+
 }  // namespace

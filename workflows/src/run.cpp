@@ -4,6 +4,7 @@
 #include <sys/file.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstring>
 #include <ctime>
@@ -438,10 +439,12 @@ RunReport run_workflow(const Workflow& wf, const RunOptions& options, std::ostre
       "workflow {}: {} stage(s): {} ran, {} skipped (up to date), {} failed, {} not run\n", wf.file,
       report.stages.size(), ran, skipped, failed, not_run);
   out << "outputs:\n";
+  std::size_t width = 12;
+  for (const auto& s : report.stages) width = std::max(width, s.name.size());
   for (const auto& s : report.stages) {
     const Stage* st = wf.find(s.name);
     const bool has = s.outcome == Outcome::kRan || s.outcome == Outcome::kSkipped;
-    out << fmt::format("  {:<12} {:<22} {}\n", s.name, outcome_name(s.outcome),
+    out << fmt::format("  {:<{}} {:<22} {}\n", s.name, width, outcome_name(s.outcome),
                        has ? st->out : s.reason);
     if (has) {
       std::error_code ec;
