@@ -102,6 +102,23 @@ def main():
                       f"{d['oil_balance']:.1e}, PRT 'originally in place' vs FOIP(0) {d['prt_vs_foip']:+.1e} "
                       f"(FOPT at the first step, t = {d['first_step'][0]:.3f} d: {d['first_step'][1]:.0f} STB), "
                       f"well shut: {d['shut']}")
+    # One overview: final RF of both models per case.
+    finals = {m: [] for m, _ in MODELS}
+    for n in TABLE:
+        for m, _ in MODELS:
+            d = load(n, m)
+            finals[m].append(np.nan if d is None else d["RF"][-1])
+    fig, ax = plt.subplots(figsize=(7, 3.5))
+    x = np.arange(1, len(TABLE) + 1)
+    for off, (m, label) in zip((-0.2, 0.2), MODELS):
+        ax.bar(x + off, finals[m], width=0.4, label=label)
+    ax.set(xlabel="case (Table 6.1)", ylabel="oil recovery factor after 4 years (%)", xticks=x)
+    ax.set_title("Final recovery, STAND-IN fractures (not fracsim), BHP 1000 psi", fontsize=9)
+    ax.legend(fontsize=8)
+    ax.grid(axis="y", alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(os.path.join(FIG, "summary.png"), dpi=90)
+    plt.close(fig)
     yrs = "?"
     d = load(1, "planar")
     if d:
@@ -110,7 +127,7 @@ def main():
         f.write("# Chapter 6 study: results (STAND-IN fractures, not fracsim output)\n\n"
                 f"Final values after {yrs} years. RF = FOPT / FOIP(t=0), both from OPM's summary "
                 "(FOIP(0) = FOIP + FOPT, constant over each run; see plot.py). FPR in psia, BHP "
-                "1000 psi (Table 6.3). Written by plot.py; see README.md for the set-up and caveats.\n\n"
+                "1000 psi (Table 6.3). Written by plot.py; see README.md for the set-up and caveats. Overview: figures/summary.png; per case: figures/caseN.png.\n\n"
                 "| case | k (nD) | phi (%) | Shmin/SHmax | FOIP(0) model 1 (STB) | FOIP(0) model 2 (STB) | RF@3 months model 1 (%) | RF@3 months model 2 (%) | RF model 1 nonplanar (%) | RF model 2 planar (%) "
                 "| FPR model 1 | FPR model 2 | final RF model 1 < model 2? |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n")
         f.write("\n".join(rows) + "\n")
