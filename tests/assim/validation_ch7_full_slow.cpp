@@ -16,8 +16,12 @@ namespace fs = std::filesystem;
 TEST(Ch7ValidationFull, AccurateKnowledge) {
   const std::string out = (fs::temp_directory_path() / "assim_validation_ch7_full").string();
   fs::remove_all(out);
-  const auto s = assim::run_case(std::string(FRACPIPE_SOURCE_DIR) + "/cases/ch7/accurate.yaml", out,
-                                 std::string(FRACPIPE_BINARY_DIR) + "/assim/assim");
+  std::string text =
+      common::read_file(std::string(FRACPIPE_SOURCE_DIR) + "/cases/ch7/accurate.yaml");
+  text.replace(text.find("kind: local"), 11, "kind: inline");
+  const std::string cfg = (fs::temp_directory_path() / "assim_ch7_full_inline.yaml").string();
+  common::write_file_atomic(cfg, text);
+  const auto s = assim::run_case(cfg, out, "");
   const auto& h = s["hypotheses"][0];
   std::cout << "data_rms " << s["data_rms_initial"] << " -> " << h["rms"] << "; open error "
             << h["open_fracture_error_initial"] << " -> " << h["open_fracture_error_final"]
