@@ -14,3 +14,9 @@ if(TARGET mapper_lib)
     target_compile_options(${b} PRIVATE -Wall -Wextra)
   endforeach()
 endif()
+
+# KGD accuracy vs cost of the coupling knobs (issue 3).
+add_executable(bench_kgd bench_kgd.cpp)
+target_link_libraries(bench_kgd PRIVATE fracsim_lib)
+target_compile_options(bench_kgd PRIVATE -Wall -Wextra)
+target_compile_definitions(bench_kgd PRIVATE FRACPIPE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

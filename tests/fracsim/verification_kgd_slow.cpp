@@ -4,7 +4,7 @@
 // per unit thickness, compared with a(V) = (E' V^2 / (4 pi G_c))^(1/3) and
 // p(V) = (2 E' G_c^2 / (pi V))^(1/3), G_c = K_Ic^2 / E', K_Ic measured first by the
 // lattice's own pressurised-crack test (as verification_kgd.cpp). Slow: the coupled run
-// takes about 15 minutes on the shared 2-core machine (857 s measured, 14 837 particles).
+// takes 4-15 minutes on the shared 2-core machine (241 s and 857 s measured, 14 837 particles).
 //
 // MEASURED: THIS ASSERTION FAILS (seed 3; left as is, not loosened). With K_Ic = 10.82
 // MPa m^0.5 from the notch test, over the 66 steps with 2 a0 <= a <= W/8 the half-length
