@@ -8,8 +8,9 @@
 //
 // Two assertions, for two different things:
 //  - occupancy: the fraction of width x wall time during which the pool had a job
-//    running, from the jobs' own start/end stamps. It is the queue's own overhead
-//    (spawn, reap, polling) and hardly depends on how busy the cores are: >= 0.85.
+//    process alive (sum of the outcomes' spawn-to-reap seconds / (width x wall of run())).
+//    What is missing is the queue's own overhead (workdir and log, spawn, reap, polling):
+//    >= 0.9.
 //  - parallel efficiency: the goal is >= 90 % (DESIGN 7, issue 5) and the measured value
 //    is recorded in the docs; the assertion is a lenient floor of 0.6 because this test
 //    runs on a 2-core machine shared with other developers' builds and tests. A value
@@ -40,17 +41,11 @@ constexpr double kJobSeconds = 0.4;  // CPU seconds per job
 // The efficiency floor is only meaningful when the jobs had the cores: asserted when the
 // width-2 jobs got at least this share of each core.
 constexpr double kIdleShare = 0.8;
-// The idle time includes each job's own sh and date start-up (before its first stamp and
-// after its last), tens of ms on the loaded machine against jobs of 0.4-2 s: 0.85.
-constexpr double kOccupancyFloor = 0.85;
+// The pool's overhead, 5-13 ms per job measured (PerJobOverheadOfTheLocalPool), against
+// jobs of 0.2-2 s wall, plus the idle slot while the last job of an uneven wave runs
+// alone (job times scatter on the loaded machine): 0.9. Measured 0.96-0.999.
+constexpr double kOccupancyFloor = 0.9;
 constexpr double kEfficiencyFloor = 0.6;  // lenient: shared machine, see above
-
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
 
 double now_s() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
@@ -76,10 +71,8 @@ class Throughput : public ::testing::Test {
     script_ = dir_ / "burn.sh";
     std::ofstream(script_)
         << "#!/bin/sh\n"
-           "date +%s.%N > start\n"
            "awk -v n=\"$1\" 'BEGIN { s = 0; for (i = 0; i < n; i++) s += i * 0.5; "
-           "print s }'\n"
-           "date +%s.%N > end\n";
+           "print s }'\n";
   }
   void TearDown() override {
     if (!HasFailure()) fs::remove_all(dir_);
@@ -103,17 +96,12 @@ class Throughput : public ::testing::Test {
     PoolRun r;
     r.wall = now_s() - t0;
     r.cpu = children_cpu_s() - cpu0;
-    double busy = 0, first = 1e300, last = -1e300;
-    for (std::size_t i = 0; i < jobs.size(); ++i) {
-      EXPECT_TRUE(out[i].ok) << out[i].message;
-      const double s = std::stod(slurp(fs::path(jobs[i].workdir) / "start"));
-      const double e = std::stod(slurp(fs::path(jobs[i].workdir) / "end"));
-      busy += e - s;
-      first = std::min(first, s);
-      last = std::max(last, e);
+    double busy = 0;
+    for (const auto& o : out) {
+      EXPECT_TRUE(o.ok) << o.message;
+      busy += o.seconds;
     }
-    // wall clock of the jobs' own stamps (date), so both ends use the same clock
-    r.occupancy = busy / (width * (last - first));
+    r.occupancy = busy / (width * r.wall);
     return r;
   }
 
