@@ -20,8 +20,8 @@ endfunction()
 
 # fracpipe_stage_tests(STAGE LIB): in tests/STAGE/, unit_*.cpp become one executable
 # STAGE_unit_tests (label unit); verification_*, validation_*, stability_*, integration_*
-# files one executable each with that label; files named *_slow.cpp also carry `slow`
-# (left out by the default ctest run).
+# files one executable each with that label; files named *_slow.cpp are labelled KIND_slow
+# (left out by the default ctest run, -LE slow).
 function(fracpipe_stage_tests stage lib)
   file(GLOB unit_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit_*.cpp)
   if(unit_sources)
@@ -32,9 +32,12 @@ function(fracpipe_stage_tests stage lib)
     file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${kind}_*.cpp)
     foreach(src ${sources})
       get_filename_component(stem ${src} NAME_WE)
+      # One label per test: gtest_discover_tests writes PROPERTIES unquoted, so a list
+      # (verification;slow) would lose all but its first item. "verification_slow" still
+      # matches both `ctest -L verification` and `ctest -LE slow` (regular expressions).
       set(labels ${kind})
       if(stem MATCHES "_slow$")
-        list(APPEND labels slow)
+        set(labels ${kind}_slow)
       endif()
       fracpipe_test(${stage}_${stem} SOURCES ${src} LIBS ${lib} LABELS ${labels} TIMEOUT 1800)
       target_compile_options(${stage}_${stem} PRIVATE -Wall -Wextra)

@@ -88,10 +88,52 @@ int active_stage(const Scene::Well& w, double t) {
   return -1;
 }
 
+// The direct solver's contact active set can cycle when many pairs touch at once (a
+// crack running through a block); its answer then keeps a residual. This wrapper hands
+// such a state to the damped relaxation solver, which treats contacts unilaterally at
+// every sweep, starting from the direct solution, to the direct solver's residual limit.
+class WithRelaxationFallback final : public MechanicsSolver {
+ public:
+  explicit WithRelaxationFallback(MechanicsSolver& primary) : primary_(primary) {
+    RelaxationOptions o;
+    o.tolerance = 1e-6;
+    o.max_sweeps = 400000;
+    relax_ = make_relaxation_solver(o);
+  }
+  std::string name() const override { return primary_.name(); }
+  SolveStats solve(const Model& m, Eigen::VectorXd& u) override {
+    if (relax_next_ > 0) {  // the direct active set just cycled: stay with relaxation a while
+      --relax_next_;
+      SolveStats rs = relax_->solve(m, u);
+      if (rs.converged) return rs;
+    }
+    SolveStats st = primary_.solve(m, u);
+    if (st.converged || primary_.name() == "relaxation") return st;
+    ++fallbacks;
+    relax_next_ = 20;
+    const SolveStats rs = relax_->solve(m, u);
+    spdlog::info(
+        "mechanics: direct solve left residual {:.3g}; relaxation from it reached "
+        "{:.3g} in {} sweeps",
+        st.residual, rs.residual, rs.iterations);
+    st.residual = rs.residual;
+    st.converged = rs.converged;
+    st.iterations += rs.iterations;
+    return st;
+  }
+  long fallbacks = 0;
+
+ private:
+  MechanicsSolver& primary_;
+  std::unique_ptr<MechanicsSolver> relax_;
+  int relax_next_ = 0;
+};
+
 }  // namespace
 
-void run_coupled(const Scene& scene, Model& m, MechanicsSolver& solver, Eigen::VectorXd& u,
+void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, Eigen::VectorXd& u,
                  RunResult& r, common::PhaseTimer& timer) {
+  WithRelaxationFallback solver(primary_solver);
   FlowParams fp;
   fp.viscosity = scene.viscosity;
   fp.thickness = scene.thickness;
@@ -318,6 +360,7 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& solver, Eigen::V
     const std::size_t events_start = r.events.size();
     const bool contacts_start = m.contacts_enabled;
     bool rejected = false;
+    std::string reject_reason;
     std::vector<double> p_mech = p_start;
     StepStats ss;
     BreakStats bs;
@@ -379,11 +422,21 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& solver, Eigen::V
         auto sc = timer.scope("mechanics");
         apply_fluid_forces(p_mech);
         const SolveStats st = solver.solve(m, u);
-        if (!st.converged)
-          throw common::RunError(
-              fmt::format("t = {:.6g} s: mechanics did not converge (relative residual {:.3g})",
-                          t + dt, st.residual));
+        if (!st.converged) {
+          if (dt <= min_dt)
+            throw common::RunError(fmt::format(
+                "t = {:.6g} s: mechanics did not converge (relative residual {:.3g}) even at "
+                "the smallest time step {:.3g} s",
+                t + dt, st.residual, dt));
+          reject_reason =
+              fmt::format("mechanics did not converge (relative residual {:.3g})", st.residual);
+          break;
+        }
         if (change < scene.coupling_tolerance) break;
+      }
+      if (!reject_reason.empty()) {
+        rejected = true;
+        break;
       }
       if (change >= scene.coupling_tolerance)
         spdlog::warn(
@@ -399,12 +452,21 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& solver, Eigen::V
       if (static_cast<long>(r.events.size() - events_start) > scene.max_breaks_per_time_step &&
           dt > min_dt) {
         rejected = true;  // too much failure in one step: redo it shorter
+        reject_reason =
+            fmt::format("more than {} bonds broke in one step", scene.max_breaks_per_time_step);
         break;
       }
-      if (!bs.last.converged)
-        throw common::RunError(
-            fmt::format("t = {:.6g} s: mechanics did not converge (relative residual {:.3g})",
-                        t + dt, bs.last.residual));
+      if (!bs.last.converged) {
+        if (dt <= min_dt)
+          throw common::RunError(fmt::format(
+              "t = {:.6g} s: mechanics did not converge (relative residual {:.3g}) even at the "
+              "smallest time step {:.3g} s",
+              t + dt, bs.last.residual, dt));
+        rejected = true;  // e.g. cycling contacts: a shorter step changes less at once
+        reject_reason =
+            fmt::format("mechanics did not converge (relative residual {:.3g})", bs.last.residual);
+        break;
+      }
       r.final_residual = bs.last.residual;
       if (bs.breaks == 0 || round >= 20) break;
     }
@@ -420,10 +482,8 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& solver, Eigen::V
       m.f_ext = f_mech;
       dt = std::max(min_dt, dt / 4);
       ++r.time_step_cuts;
-      spdlog::info(
-          "t = {:.4g} s: more than {} bonds broke in one step; step rejected, retried "
-          "with dt = {:.3g} s",
-          t, scene.max_breaks_per_time_step, dt);
+      spdlog::info("t = {:.4g} s: {}; step rejected, retried with dt = {:.3g} s", t, reject_reason,
+                   dt);
       continue;
     }
     update_apertures(m, u, *lat, throat_bond);
@@ -431,7 +491,10 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& solver, Eigen::V
     r.max_mass_balance_error = std::max(r.max_mass_balance_error, err);
     if (!std::isfinite(err) || err > 1e-8)
       throw common::RunError(fmt::format(
-          "t = {:.6g} s: fluid mass balance broken (relative error {:.3g} > 1e-8)", t + dt, err));
+          "t = {:.6g} s: fluid mass balance broken (relative error {:.3g} > 1e-8; injected "
+          "{:.6g}, stored {:.6g}, fracture {:.6g}, leaked {:.6g} m3)",
+          t + dt, err, ss.balance.injected, ss.balance.stored, ss.balance.fracture,
+          ss.balance.leaked));
     injected_total += ss.balance.injected;
     stored_total += ss.balance.stored;
     fracture_total += ss.balance.fracture;
@@ -475,6 +538,7 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& solver, Eigen::V
   }
   progress.finish();
   r.flow_steps = step;
+  r.relaxation_fallbacks = solver.fallbacks;
   r.end_time = t;
   {
     MassBalance total;

@@ -314,8 +314,8 @@ std::vector<double> FlowLattice::fluid_forces(const std::vector<double>& p) cons
 // ---------------------------------------------------------------------------------------
 
 double MassBalance::relative_error() const {
-  const double scale = std::max(
-      {std::abs(injected), std::abs(stored), std::abs(fracture), std::abs(leaked), throughput});
+  const double scale = std::max({std::abs(injected), std::abs(stored), std::abs(fracture),
+                                 std::abs(leaked), throughput, 1e-6 * in_place});
   return scale > 0 ? std::abs(error()) / scale : 0.0;
 }
 
@@ -759,12 +759,15 @@ StepStats FlowSolver::solve(double dt) {
     mb.leaked += fb ? f : -f;
     mb.throughput += std::abs(f);
   }
+  for (int k = 0; k < L.pores(); ++k) mb.in_place += L.storage(k) * std::abs(p[k]);
+  mb.in_place += L.total_fracture_volume();
   st.balance = mb;
   total_.injected += mb.injected;
   total_.stored += mb.stored;
   total_.fracture += mb.fracture;
   total_.leaked += mb.leaked;
   total_.throughput += mb.throughput;
+  total_.in_place = mb.in_place;
   p_ = p;
   for (int k = 0; k < L.pores(); ++k) vfrac_ref_[k] = L.fracture_volume(k);
   return st;

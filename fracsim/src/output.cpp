@@ -162,7 +162,9 @@ void write_outputs(const Scene& scene, const RunResult& r, const std::string& h5
   h.write("/events/y", ey);
   h.write("/events/mode", em);
   h.write("/events/energy", ee);
-  h.attribute("/events", "time_meaning", "load fraction of the quasi-static ramp (dry scene)");
+  h.attribute("/events", "time_meaning",
+              scene.has_flow() ? "seconds since pumping started"
+                               : "load fraction of the quasi-static ramp (dry scene)");
 
   for (std::size_t k = 0; k < r.snapshots.size(); ++k) {
     const Snapshot& s = r.snapshots[k];

@@ -1,7 +1,9 @@
 #include "fracsim/run.hpp"
 
+#include <array>
 #include <cmath>
 #include <filesystem>
+#include <map>
 
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
@@ -173,6 +175,36 @@ nlohmann::json fracture_summary(const Scene& scene, const RunResult& r, const Mo
   // Broken bonds and pre-cut ones (perforation notches) join particles.
   for (int b = 0; b < m.bonds(); ++b)
     if (m.state[b] != BondState::kIntact) parent[find(p.bonds[b].i)] = find(p.bonds[b].j);
+  // So do cracked bonds whose midpoints lie within 3 r_max of each other: a crack runs
+  // between particles, so its consecutive bonds need not share a particle (a path through
+  // shared particles alone found a quarter of a fracture's length).
+  {
+    const double h = 3 * scene.packing.r_max;
+    std::map<std::pair<long, long>, std::vector<int>> cells;
+    auto mid = [&](int b) {
+      const Bond& bd = p.bonds[b];
+      return std::array<double, 2>{0.5 * (p.x[bd.i] + p.x[bd.j]), 0.5 * (p.y[bd.i] + p.y[bd.j])};
+    };
+    for (int b = 0; b < m.bonds(); ++b)
+      if (m.state[b] != BondState::kIntact) {
+        const auto c = mid(b);
+        cells[{std::lround(std::floor(c[0] / h)), std::lround(std::floor(c[1] / h))}].push_back(b);
+      }
+    for (const auto& [key, list] : cells)
+      for (int b : list) {
+        const auto c = mid(b);
+        for (long dx = -1; dx <= 1; ++dx)
+          for (long dy = -1; dy <= 1; ++dy) {
+            auto it = cells.find({key.first + dx, key.second + dy});
+            if (it == cells.end()) continue;
+            for (int o : it->second) {
+              const auto d = mid(o);
+              if (std::hypot(d[0] - c[0], d[1] - c[1]) <= h)
+                parent[find(p.bonds[b].i)] = find(p.bonds[o].i);
+            }
+          }
+      }
+  }
   for (std::size_t k = 0; k < r.sources.size(); ++k) {
     const FractureSource& inj = r.sources[k];
     // Broken bonds within 2 r_max of the source seed the cluster.
@@ -224,9 +256,23 @@ nlohmann::json fracture_summary(const Scene& scene, const RunResult& r, const Mo
       length = hi - lo;
       deviation = std::abs(90.0 - std::abs(ang * 180.0 / M_PI));  // from the y axis
     }
+    // The tip: the fracture point farthest from the source. Its signed angle from the
+    // S_Hmax (y) axis, positive toward +x, tells which way the fracture turned (two
+    // fractures repelling each other turn to opposite signs).
+    double tip_x = inj.x, tip_y = inj.y, reach = 0;
+    for (std::size_t q = 0; q < xs.size(); ++q) {
+      const double dd = std::hypot(xs[q] - inj.x, ys[q] - inj.y);
+      if (dd > reach) reach = dd, tip_x = xs[q], tip_y = ys[q];
+    }
+    const double tip_angle =
+        reach > 0 ? std::atan2(tip_x - inj.x, std::abs(tip_y - inj.y)) * 180.0 / M_PI : 0.0;
     out.push_back({{"perforation", inj.name},
+                   {"source_m", {inj.x, inj.y}},
                    {"broken_bonds", broken},
                    {"length_m", length},
+                   {"reach_m", reach},
+                   {"tip_m", {tip_x, tip_y}},
+                   {"tip_angle_deg", tip_angle},
                    {"max_aperture_m", max_ap},
                    {"tip_deviation_deg", deviation}});
   }
@@ -398,6 +444,7 @@ RunResult simulate(const Scene& scene, const RunOptions& opt) {
     j["mass_balance_cumulative_relative_error"] = r.cumulative_mass_balance_error;
     j["flow_steps"] = r.flow_steps;
     j["time_step_cuts"] = r.time_step_cuts;
+    j["relaxation_fallbacks"] = r.relaxation_fallbacks;
     j["end_time_s"] = r.end_time;
   }
   j["fractures"] = fracture_summary(scene, r, m, u);

@@ -165,8 +165,13 @@ struct MassBalance {
   double fracture = 0;    // change of fracture volume of the free pores
   double leaked = 0;      // net outflow through fixed-pressure pores
   double throughput = 0;  // sum of |flow| through fixed-pressure pores (the scale of leaked)
+  // Fluid in play at the end of the step: sum S_k |p_k| + fracture volume (m^3).
+  double in_place = 0;
   double error() const { return injected - stored - fracture - leaked; }
-  // |error| / max(|injected|, |stored|, |fracture|, throughput) (0 when nothing moved).
+  // |error| / max(|injected|, |stored|, |fracture|, throughput, 1e-6 in_place) (0 when
+  // nothing moved). The in_place floor only matters in idle steps (shut-in, nothing pumped:
+  // every term is round-off, e.g. stored = -1.9e-17 m^3 alone gave "relative error 1");
+  // a 1e-8 tolerance then still means 1e-14 of the fluid in place.
   double relative_error() const;
 };
 

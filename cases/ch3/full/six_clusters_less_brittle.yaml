@@ -1,0 +1,32 @@
+# Chapter 3: six clusters, less brittle rock: 0.8 E and a 1.5x larger critical strain (section 3.1.4.2)
+# (full resolution; written by cases/ch3/make_scenes.py)
+seed: 11
+domain: {width: 200 ft, height: 200 ft, thickness: 100 ft}
+particles: {r_min: 0.4 ft, r_max: 0.6 ft}
+rock:
+  youngs_modulus: 32 GPa
+  poisson_ratio: 0.269
+  permeability: 100 nD
+  porosity: 0.1
+  critical_strain: {mean: 0.00045, sd: 4.5e-05}
+  critical_rotation: {mean: 0.005 rad, sd: 0.0005 rad}
+stress: {s_hmin: 24 MPa, s_hmax: 48 MPa}
+fluid: {viscosity: 10 cP}
+flow: {residual_aperture: 10 um}
+wells:
+  - name: W
+    from: [10 ft, 20 ft]
+    to: [190 ft, 20 ft]
+    completion: cemented
+    shut_in: free
+    clusters:
+      - {at: [25 ft, 20 ft], stage: 0}
+      - {at: [55 ft, 20 ft], stage: 0}
+      - {at: [85 ft, 20 ft], stage: 0}
+      - {at: [115 ft, 20 ft], stage: 0}
+      - {at: [145 ft, 20 ft], stage: 0}
+      - {at: [175 ft, 20 ft], stage: 0}
+    stages:
+      - {start: 0 s, end: 180 s, rate: 50 bbl/min}
+time: {end: 180 s, step: 0.5 s, max_step: 5 s}
+output: {snapshot_every: 10}

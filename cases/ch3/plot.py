@@ -1,0 +1,77 @@
+#!/usr/bin/python3
+"""Figure of a fracsim run with wells: the fracture pattern over the particles, coloured by
+aperture, and the wellbore pressure (with each cluster's share of the rate) against time.
+
+  cases/ch3/plot.py RUN_DIR [RUN_DIR ...]     -> RUN_DIR/figure.png each
+"""
+import sys
+
+import h5py
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+from matplotlib.collections import LineCollection  # noqa: E402
+from matplotlib.colors import LogNorm  # noqa: E402
+
+FT = 0.3048
+
+
+def figure(run):
+    with h5py.File(f"{run}/result.h5", "r") as f:
+        x, y = f["particles/x"][:] / FT, f["particles/y"][:] / FT
+        fr = f["fractures"]
+        seg = np.stack([np.stack([fr["x0"][:], fr["y0"][:]], 1),
+                        np.stack([fr["x1"][:], fr["y1"][:]], 1)], 1) / FT
+        ap = np.maximum(fr["aperture"][:], 1e-7) * 1e3
+        wells = {}
+        if "wellbore" in f:
+            for name, g in f["wellbore"].items():
+                wells[name] = (g["time"][:], g["pressure"][:],
+                               {c: g[f"clusters/{c}/rate"][:] for c in g.get("clusters", {})},
+                               g["rate"][:])
+        scene = f.attrs.get("scene", "")
+    fig, (a, b) = plt.subplots(1, 2, figsize=(12, 5.2), gridspec_kw={"width_ratios": [1, 1.2]})
+    a.scatter(x, y, s=0.3, c="0.8", linewidths=0)
+    if len(seg):
+        lc = LineCollection(seg, cmap="viridis", norm=LogNorm(ap.min(), max(ap.max(), ap.min() * 10)),
+                            linewidths=2)
+        lc.set_array(ap)
+        a.add_collection(lc)
+        fig.colorbar(lc, ax=a, label="aperture (mm)")
+    a.set_aspect("equal")
+    a.set_xlabel("x, S_hmin direction (ft)")
+    a.set_ylabel("y, S_Hmax direction (ft)")
+    a.set_title("fracture pattern")
+    for name, (t, p, cl, q) in wells.items():
+        b.plot(t / 60, p / 1e6, label=f"{name} pressure")
+        k = int(np.argmax(p))
+        b.plot(t[k] / 60, p[k] / 1e6, "rv")
+        b.annotate(f"breakdown {p[k] / 1e6:.1f} MPa", (t[k] / 60, p[k] / 1e6),
+                   textcoords="offset points", xytext=(5, 5), fontsize=8)
+        if cl:
+            c2 = b.twinx()
+            for c, r in cl.items():
+                share = np.where(q > 0, r / np.where(q > 0, q, 1), 0)
+                c2.plot(t / 60, share, lw=0.8, ls="--", label=c)
+            c2.set_ylabel("share of the pump rate (dashed)")
+            c2.set_ylim(-0.05, 1.05)
+            c2.legend(loc="lower right", fontsize=7)
+    b.set_xlabel("time (min)")
+    b.set_ylabel("wellbore pressure (MPa)")
+    b.legend(loc="upper left", fontsize=8)
+    b.set_title("wellbore pressure")
+    first = scene.splitlines()[0] if scene else run
+    fig.suptitle(first.lstrip("# ")[:110], fontsize=9)
+    fig.tight_layout()
+    fig.savefig(f"{run}/figure.png", dpi=110)
+    plt.close(fig)
+    print(f"{run}/figure.png")
+
+
+if __name__ == "__main__":
+    if len(sys.argv) < 2:
+        sys.exit(__doc__)
+    for r in sys.argv[1:]:
+        figure(r)

@@ -1,0 +1,28 @@
+# Chapter 3: two clusters 40 ft apart pumped together, S_hmin/S_Hmax = 0.9 (section 3.1.1, Table 3.1)
+# (test resolution; written by cases/ch3/make_scenes.py)
+seed: 11
+domain: {width: 200 ft, height: 200 ft, thickness: 100 ft}
+particles: {r_min: 1.6 ft, r_max: 2.4 ft}
+rock:
+  youngs_modulus: 40 GPa
+  poisson_ratio: 0.269
+  permeability: 100 nD
+  porosity: 0.1
+  critical_strain: {mean: 0.0003, sd: 3e-05}
+  critical_rotation: {mean: 0.005 rad, sd: 0.0005 rad}
+stress: {s_hmin: 43.2 MPa, s_hmax: 48 MPa}
+fluid: {viscosity: 10 cP}
+flow: {residual_aperture: 10 um}
+wells:
+  - name: W
+    from: [10 ft, 20 ft]
+    to: [190 ft, 20 ft]
+    completion: cemented
+    shut_in: free
+    clusters:
+      - {at: [80 ft, 20 ft], stage: 0}
+      - {at: [120 ft, 20 ft], stage: 0}
+    stages:
+      - {start: 0 s, end: 180 s, rate: 50 bbl/min}
+time: {end: 180 s, step: 0.5 s, max_step: 5 s}
+output: {snapshot_every: 10}
