@@ -18,20 +18,26 @@ MAPPER  := $(BUILD)/mapper/mapper
 SOLVER  := $(BUILD)/flow/fracpipeDarcyFoam
 ASSIM   := $(BUILD)/assim/assim
 ASSIM_CASE := $(ROOT)/workflows/quickstart_assim.yaml
-SCENE   := $(ROOT)/cases/injection_small.yaml
+SCENE   := $(ROOT)/cases/quickstart.yaml
 MAP     := $(ROOT)/cases/mapper/quickstart_map.yaml
 export WM_PROJECT_DIR ?= /usr/share/openfoam
 
 .PHONY: all clean
-all: $(OUT)/darcy/case/postProcessing/wells.csv $(OUT)/enkf/summary.json
-	@echo "outputs: $(OUT)/frac $(OUT)/map $(OUT)/darcy $(OUT)/mask $(OUT)/enkf"
+all: $(OUT)/darcy/case/postProcessing/wells.csv $(OUT)/enkf/summary.json \
+     $(OUT)/frac_figure/fractures.png
+	@echo "outputs: $(OUT)/frac $(OUT)/frac_figure $(OUT)/map $(OUT)/darcy $(OUT)/mask $(OUT)/enkf"
 
 # fracsim writes through DIR/.partial-<pid> and renames at the end: result.h5 only
 # appears complete.
 $(OUT)/frac/result.h5: $(SCENE) $(FRACSIM)
 	$(FRACSIM) run $(SCENE) --out $(OUT)/frac --quiet
 
-# The map file points at ../../out/injection_small/result.h5; point it at our fractures
+# The fracture pattern and wellbore pressure (matplotlib from Debian's python3).
+$(OUT)/frac_figure/fractures.png: $(OUT)/frac/result.h5
+	@mkdir -p $(OUT)/frac_figure
+	/usr/bin/python3 $(ROOT)/fracsim/plot_fracsim.py $(OUT)/frac -o $@.tmp.png && mv $@.tmp.png $@
+
+# The map file points at ../../out/quickstart/result.h5; point it at our fractures
 # (the mapper reads `fractures.file` relative to the map file, so an absolute path here).
 $(OUT)/map.yaml: $(MAP)
 	@mkdir -p $(OUT)
@@ -52,7 +58,7 @@ $(OUT)/darcy/case/postProcessing/wells.csv: $(OUT)/map/grid.h5 $(SOLVER)
 $(OUT)/mask.yaml: $(MAP)
 	@mkdir -p $(OUT)
 	sed -e 's|^\(  file:\).*|\1 $(OUT)/frac/result.h5|' \
-	    -e 's|^grid: .*|grid: {nx: 20, ny: 20, nz: 1, extent: [12 m, 12 m], dz: 1 m}|' \
+	    -e 's|^grid: .*|grid: {nx: 20, ny: 20, nz: 1, extent: [16 m, 16 m], dz: 1 m}|' \
 	    -e 's|^output: .*|output: {openfoam: false, eclipse: false}|' $(MAP) > $@.tmp && mv $@.tmp $@
 
 $(OUT)/mask/grid.h5: $(OUT)/mask.yaml $(OUT)/frac/result.h5 $(MAPPER)

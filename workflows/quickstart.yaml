@@ -5,20 +5,27 @@
 # Outputs under out/quickstart-workflow/ (relative to this file: ../out/...), one folder
 # per stage, logs in logs/. A second run skips every stage that is up to date.
 #
-# The scene is cases/injection_small.yaml, the one cases/mapper/quickstart_map.yaml was
-# made for (12 m x 12 m plan view, 10 um residual aperture; about 2 s). cases/quickstart.yaml
-# (16 m x 16 m, two perforation clusters, about 20 s) is larger than the map's 12 m grid.
+# The scene is cases/quickstart.yaml (16 m x 16 m, a cemented well with two perforation
+# clusters; about 20-30 s), mapped by cases/mapper/quickstart_map.yaml (64 x 64 x 4 over
+# the same 16 m). The figure stage draws the fracture pattern and the wellbore pressure.
 description: injection scene -> fractures -> mapped grid -> OpenFOAM Darcy run; mask -> EnKF
 out: ../out/quickstart-workflow
 stages:
   frac:
     kind: fracsim
-    config: ../cases/injection_small.yaml
+    config: ../cases/quickstart.yaml
     args: [--quiet]
+  frac_figure:
+    kind: command
+    description: fracture pattern coloured by aperture, wellbore pressure with breakdown
+    inputs: ["${stages.frac.out}/result.h5"]
+    run:
+      - [/usr/bin/python3, ../fracsim/plot_fracsim.py, "${stages.frac.out}", -o, "${out}/fractures.png"]
+    outputs: [fractures.png]
   map:
     kind: mapper
     config: ../cases/mapper/quickstart_map.yaml
-    # The map file points at ../../out/injection_small/result.h5; here it reads the
+    # The map file points at ../../out/quickstart/result.h5; here it reads the
     # fractures this workflow made.
     set:
       fractures.file: ${stages.frac.out}/result.h5

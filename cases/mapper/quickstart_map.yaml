@@ -1,12 +1,13 @@
-# Map the fractures of cases/injection_small.yaml (12 m x 12 m plan view, 1 m thick) onto a
-# 60 x 60 grid extruded over 4 layers, and write an OpenFOAM case and an Eclipse deck.
-#   build/fracsim/fracsim run cases/injection_small.yaml --out out/injection_small
+# Map the fractures of cases/quickstart.yaml (16 m x 16 m plan view, 1 m thick, a well with
+# two clusters) onto a 64 x 64 grid extruded over 4 layers, and write an OpenFOAM case and
+# an Eclipse deck. (Any scene inside 16 m x 16 m maps too, e.g. cases/injection_small.yaml.)
+#   build/fracsim/fracsim run cases/quickstart.yaml --out out/quickstart
 #   build/mapper/mapper run cases/mapper/quickstart_map.yaml --out out/quickstart_map
 fractures:
-  file: ../../out/injection_small/result.h5
+  file: ../../out/quickstart/result.h5
   min_aperture: 10 um        # the scene's residual aperture
   porosity: 0.3              # Table 6.2
-grid: {nx: 60, ny: 60, nz: 4, extent: [12 m, 12 m], dz: 0.25 m}
+grid: {nx: 64, ny: 64, nz: 4, extent: [16 m, 16 m], dz: 0.25 m}
 matrix: {permeability: 100 nD, kz_ratio: 0.1, porosity: 0.1}
 mapping: {model: zigzag}
 output: {openfoam: true, eclipse: true, case_name: QUICKSTART}

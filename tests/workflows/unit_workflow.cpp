@@ -372,7 +372,8 @@ TEST(Load, TheShippedQuickstartIsValid) {
                                            opts("/tmp/wf-unit-q"));
   std::vector<std::string> order;
   for (auto i : wf.order) order.push_back(wf.stages[i].name);
-  EXPECT_EQ(order, (std::vector<std::string>{"frac", "map", "darcy", "mask", "enkf"}));
+  EXPECT_EQ(order,
+            (std::vector<std::string>{"frac", "frac_figure", "map", "darcy", "mask", "enkf"}));
   EXPECT_EQ(wf.find("darcy")->run[1][0], "/bin-of-test/fracpipeDarcyFoam");
 }
 

@@ -2,7 +2,8 @@
 """Figure of a fracsim run with wells: the fracture pattern over the particles, coloured by
 aperture, and the wellbore pressure (with each cluster's share of the rate) against time.
 
-  cases/ch3/plot.py RUN_DIR [RUN_DIR ...]     -> RUN_DIR/figure.png each
+  fracsim/plot_fracsim.py RUN_DIR [RUN_DIR ...]      -> RUN_DIR/figure.png each
+  fracsim/plot_fracsim.py RUN_DIR -o OUT.png         -> OUT.png
 """
 import sys
 
@@ -15,15 +16,15 @@ import numpy as np  # noqa: E402
 from matplotlib.collections import LineCollection  # noqa: E402
 from matplotlib.colors import LogNorm  # noqa: E402
 
-FT = 0.3048
+M = 1.0  # plot in metres
 
 
-def figure(run):
+def figure(run, out=None):
     with h5py.File(f"{run}/result.h5", "r") as f:
-        x, y = f["particles/x"][:] / FT, f["particles/y"][:] / FT
+        x, y = f["particles/x"][:] / M, f["particles/y"][:] / M
         fr = f["fractures"]
         seg = np.stack([np.stack([fr["x0"][:], fr["y0"][:]], 1),
-                        np.stack([fr["x1"][:], fr["y1"][:]], 1)], 1) / FT
+                        np.stack([fr["x1"][:], fr["y1"][:]], 1)], 1) / M
         ap = np.maximum(fr["aperture"][:], 1e-7) * 1e3
         wells = {}
         if "wellbore" in f:
@@ -41,8 +42,8 @@ def figure(run):
         a.add_collection(lc)
         fig.colorbar(lc, ax=a, label="aperture (mm)")
     a.set_aspect("equal")
-    a.set_xlabel("x, S_hmin direction (ft)")
-    a.set_ylabel("y, S_Hmax direction (ft)")
+    a.set_xlabel("x, S_hmin direction (m)")
+    a.set_ylabel("y, S_Hmax direction (m)")
     a.set_title("fracture pattern")
     for name, (t, p, cl, q) in wells.items():
         b.plot(t / 60, p / 1e6, label=f"{name} pressure")
@@ -65,13 +66,23 @@ def figure(run):
     first = scene.splitlines()[0] if scene else run
     fig.suptitle(first.lstrip("# ")[:110], fontsize=9)
     fig.tight_layout()
-    fig.savefig(f"{run}/figure.png", dpi=110)
+    out = out or f"{run}/figure.png"
+    fig.savefig(out, dpi=110)
     plt.close(fig)
-    print(f"{run}/figure.png")
+    print(out)
 
 
 if __name__ == "__main__":
-    if len(sys.argv) < 2:
+    args = sys.argv[1:]
+    if not args:
         sys.exit(__doc__)
-    for r in sys.argv[1:]:
-        figure(r)
+    if "-o" in args:
+        k = args.index("-o")
+        if k + 1 >= len(args) or len(args) != 3:
+            sys.exit("usage: plot_fracsim.py RUN_DIR -o OUT.png")
+        out = args[k + 1]
+        rest = args[:k] + args[k + 2:]
+        figure(rest[0], out)
+    else:
+        for r in args:
+            figure(r)
