@@ -102,15 +102,9 @@ class WithRelaxationFallback final : public MechanicsSolver {
   }
   std::string name() const override { return primary_.name(); }
   SolveStats solve(const Model& m, Eigen::VectorXd& u) override {
-    if (relax_next_ > 0) {  // the direct active set just cycled: stay with relaxation a while
-      --relax_next_;
-      SolveStats rs = relax_->solve(m, u);
-      if (rs.converged) return rs;
-    }
     SolveStats st = primary_.solve(m, u);
     if (st.converged || primary_.name() == "relaxation") return st;
     ++fallbacks;
-    relax_next_ = 20;
     const SolveStats rs = relax_->solve(m, u);
     spdlog::info(
         "mechanics: direct solve left residual {:.3g}; relaxation from it reached "
@@ -126,7 +120,6 @@ class WithRelaxationFallback final : public MechanicsSolver {
  private:
   MechanicsSolver& primary_;
   std::unique_ptr<MechanicsSolver> relax_;
-  int relax_next_ = 0;
 };
 
 }  // namespace
