@@ -22,7 +22,6 @@
 #include <cholmod.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -520,7 +519,6 @@ void FlowSolver::factorize(double dt_inv) {
     if (b >= 0) Ax[C.diag_pos[b]] += g;
     if (a >= 0 && b >= 0) Ax[C.throat_pos[t]] -= g;
   }
-  const auto t0 = std::chrono::steady_clock::now();
   if (C.L) cholmod_free_factor(&C.L, &C.c);
   C.L = cholmod_copy_factor(C.Lsym, &C.c);
   cholmod_factorize(C.A, C.L, &C.c);
@@ -538,10 +536,6 @@ void FlowSolver::factorize(double dt_inv) {
   for (int k = 0; k < n; ++k) C.pinv[perm[k]] = k;
   factored_dt_inv_ = dt_inv;
   factored_revision_ = L.revision();
-  seconds_per_factor_ =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  // Until an update has been timed, guess one at 1/1000 of a refactorisation.
-  if (seconds_per_update_ <= 0) seconds_per_update_ = 1e-3 * seconds_per_factor_;
 }
 
 // Applies the conductance and storage changes since the last factorisation as rank-1
@@ -584,7 +578,6 @@ int FlowSolver::update_factor(double dt_inv) {
   const double adaptive_limit = std::max(16.0, 0.005 * static_cast<double>(unknowns_));
   if (opt_.max_rank1_updates >= 0 ? cols > opt_.max_rank1_updates : cols > adaptive_limit)
     return -1;
-  const auto t0 = std::chrono::steady_clock::now();
   const std::size_t n = unknowns_;
   for (int pass = 0; pass < 2; ++pass) {
     const auto& cols = pass == 0 ? up : down;
@@ -611,10 +604,6 @@ int FlowSolver::update_factor(double dt_inv) {
   }
   for (const auto& [slot, v] : changes) factored_g_[slot] = v;
   factored_revision_ = L.revision();
-  if (cols > 0) {
-    const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    seconds_per_update_ = 0.5 * seconds_per_update_ + 0.5 * dt / cols;
-  }
   return static_cast<int>(cols);
 }
 

@@ -17,17 +17,13 @@
 #include "assim/queue.hpp"
 #include "assim/slurm/loopback.hpp"
 #include "common/error.hpp"
+#include "support/process.hpp"
 
 namespace fs = std::filesystem;
 
 namespace {
 
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
+using fracpipe::test::slurp;
 
 class SlurmQueueTest : public ::testing::Test {
  protected:

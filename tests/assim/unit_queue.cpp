@@ -15,17 +15,13 @@
 
 #include "assim/queue.hpp"
 #include "common/error.hpp"
+#include "support/process.hpp"
 
 namespace fs = std::filesystem;
 
 namespace {
 
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
+using fracpipe::test::slurp;
 
 class QueueTest : public ::testing::Test {
  protected:

@@ -89,8 +89,8 @@ void expect_sound(const RunResult& r, const char* what, bool clusters_take_all =
       taken += w.cluster_rate[c][k] * (w.time[k] - (k ? w.time[k - 1] : 0.0));
   if (clusters_take_all)
     EXPECT_NEAR(taken, w.injected, 1e-9 * w.injected) << what;
-  else
-    EXPECT_LE(taken, w.injected * (1 + 1e-9)) << what;
+  else  // the open-hole wall is linked to the wellbore too and takes a share (measured 37%)
+    EXPECT_LT(taken, 0.99 * w.injected) << what;
   const double peak = *std::max_element(w.pressure.begin(), w.pressure.end());
   std::printf(
       "%-22s %5zu particles, %3zu breaks, %3ld steps (%ld cuts), peak %.4g MPa, final %.4g "

@@ -242,7 +242,6 @@ class FlowSolver {
   std::unique_ptr<Chol> chol_;
   bool need_analysis_ = true;
   double factored_dt_inv_ = -1;
-  double seconds_per_factor_ = 0, seconds_per_update_ = 0;
   std::uint64_t factored_revision_ = 0;
   std::vector<double> factored_g_;
   MassBalance total_;

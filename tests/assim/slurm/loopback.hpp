@@ -16,7 +16,9 @@
 #include <sstream>
 #include <string>
 #include <thread>
+
 #include <vector>
+#include "support/process.hpp"
 
 #include "common/error.hpp"
 #include "common/process.hpp"
@@ -138,12 +140,7 @@ class LoopbackSlurm {
   }
 
  private:
-  static std::string slurp(const std::filesystem::path& p) {
-    std::ifstream f(p);
-    std::stringstream s;
-    s << f.rdbuf();
-    return s.str();
-  }
+  static std::string slurp(const std::filesystem::path& p) { return fracpipe::test::slurp(p); }
   static std::string tail(const std::string& s, std::size_t n) {
     return s.size() > n ? "..." + s.substr(s.size() - n) : s;
   }
