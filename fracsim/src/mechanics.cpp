@@ -163,6 +163,33 @@ Eigen::VectorXd residual(const Model& m, const Eigen::VectorXd& u, double* load_
   return r;
 }
 
+std::vector<double> particle_mean_stress(const Model& m, const Eigen::VectorXd& u) {
+  const Packing& p = m.packing();
+  std::vector<double> trace(p.size(), 0.0);
+  for (int b = 0; b < m.bonds(); ++b) {
+    const Bond& bd = p.bonds[b];
+    const Dofs6 ub = m.bond_dofs(b, u);
+    Dofs6 f{};
+    if (m.state[b] == BondState::kIntact) {
+      f = beam_forces(m.nx(b), m.ny(b), m.section(b), ub).dof;
+    } else if (m.contacts_enabled) {
+      f = contact_forces(m.nx(b), m.ny(b), m.section(b).axial_stiffness(), ub);
+    } else {
+      continue;
+    }
+    // The bond acts on i with -f[0..1] at x_c = r_i n, on j with -f[3..4] at x_c = -r_j n.
+    const double nx = m.nx(b), ny = m.ny(b);
+    trace[bd.i] += -p.r[bd.i] * (nx * f[0] + ny * f[1]);
+    trace[bd.j] += p.r[bd.j] * (nx * f[3] + ny * f[4]);
+  }
+  const double solid = 1.0 - p.porosity;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const double area = M_PI * p.r[i] * p.r[i] / (solid > 0 ? solid : 1.0);
+    trace[i] = 0.5 * trace[i] / area;
+  }
+  return trace;
+}
+
 double relative_residual(const Model& m, const Eigen::VectorXd& u) {
   double load = 0;
   const Eigen::VectorXd r = residual(m, u, &load);

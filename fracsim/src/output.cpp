@@ -35,6 +35,9 @@ std::string xdmf_index(const RunResult& r, const std::string& h5, std::size_t nf
     for (const char* f : {"ux", "uy", "theta"})
       g += fmt::format("   <Attribute Name=\"{}\" Center=\"Node\">", f) +
            item(group + "/" + f, n, 1, "Float", 8) + "</Attribute>\n";
+    if (time < 0 && r.mean_stress.size() == n)
+      g += "   <Attribute Name=\"mean_stress\" Center=\"Node\">" +
+           item("/particles/mean_stress", n, 1, "Float", 8) + "</Attribute>\n";
     g += "  </Grid>\n";
     return g;
   };
@@ -95,6 +98,12 @@ void write_outputs(const Scene& scene, const RunResult& r, const std::string& h5
   h.write("/particles/ux", ux);
   h.write("/particles/uy", uy);
   h.write("/particles/theta", th);
+  if (r.mean_stress.size() == n) {
+    h.write("/particles/mean_stress", r.mean_stress);
+    h.attribute("/particles/mean_stress", "meaning",
+                "0.5 tr(sigma) per particle from its bond and contact forces at the end, Pa, "
+                "tension positive");
+  }
 
   std::vector<std::int32_t> bi(nb), bj(nb), state(nb), mode(nb);
   std::vector<double> btime(nb);

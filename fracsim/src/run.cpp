@@ -391,6 +391,7 @@ RunResult simulate(const Scene& scene, const RunOptions& opt) {
   r.break_time = m.break_time;
   r.break_mode = m.break_mode;
   r.u = u;
+  r.mean_stress = particle_mean_stress(m, u);
   const double total =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
 

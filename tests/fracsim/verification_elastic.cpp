@@ -87,4 +87,19 @@ TEST(PatchTest, UniformWallStrainGivesUniformInteriorMeanStress) {
                 mean / mean_wall);
     EXPECT_NEAR(mean / mean_wall, 1.0, fracpipe::tol::kPatch) << "window " << w;
   }
+  // The per-particle mean stress written to result.h5 (particle_mean_stress): its
+  // area-weighted average over the particles in the central 60% is the same homogenised
+  // stress, within the same tolerance.
+  const std::vector<double> ps = particle_mean_stress(m, u);
+  double sum = 0, area = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p.x[i] < x0 || p.x[i] > x0 + 0.6 * b.width || p.y[i] < y0 || p.y[i] > y0 + 0.6 * b.height)
+      continue;
+    const double a = p.r[i] * p.r[i];
+    sum += ps[i] * a;
+    area += a;
+  }
+  std::printf("particles: area-weighted mean stress %.4g Pa, ratio %.4f\n", sum / area,
+              sum / area / mean_wall);
+  EXPECT_NEAR(sum / area / mean_wall, 1.0, fracpipe::tol::kPatch);
 }

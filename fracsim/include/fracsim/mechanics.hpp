@@ -105,6 +105,12 @@ class Model {
 // the norm of the applied loads (external plus wall reactions) for relative residuals.
 Eigen::VectorXd residual(const Model& m, const Eigen::VectorXd& u, double* load_norm = nullptr);
 double relative_residual(const Model& m, const Eigen::VectorXd& u);
+// Mean stress 0.5 tr(sigma) of every particle (Pa, tension positive) from the forces its
+// bonds and contacts carry at u: sigma_i = (1 / A_i) sum_c x_c (x) f_c, with x_c the branch
+// vector from the centre to the contact point and A_i = pi r_i^2 / (1 - porosity) the
+// particle's share of the packing's area. Wall and fluid forces are not included (they act
+// on the boundary of the particle's cell, not through a bond).
+std::vector<double> particle_mean_stress(const Model& m, const Eigen::VectorXd& u);
 // Sum of wall reaction forces (N per unit thickness, pushing inward positive) per wall.
 std::array<double, 4> wall_forces(const Model& m, const Eigen::VectorXd& u);
 

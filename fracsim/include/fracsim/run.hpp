@@ -54,6 +54,7 @@ struct RunResult {
   std::vector<double> break_time;
   std::vector<std::int8_t> break_mode;
   Eigen::VectorXd u;
+  std::vector<double> mean_stress;  // per particle at the end (Pa, tension positive)
   std::vector<Event> events;
   std::vector<Snapshot> snapshots;
   std::vector<CrackResult> cracks;
