@@ -3,7 +3,8 @@
 // was pumped, and a cluster takes fluid only while its stage pumps. Cases: the quickstart
 // (two clusters, one stage), two sequential stages with fixed and with free shut-in, an
 // open-hole well, a 1e12 fracture/matrix conductance contrast (1 nD matrix), S_hmin/S_Hmax =
-// 0.98 and an 800 cP fluid, on a ~3 000-particle block.
+// 0.98, an 800 cP fluid and particles boxed in by open cracks (no bonds left), on a ~3 000-
+// particle block.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -163,6 +164,35 @@ TEST(Wells, ExtremeContrastStressRatioAndViscosity) {
   const RunResult c = run_text(
       block(kStress, "800 cP", "100 nD", "cemented", kOneStage, "00", "free", "30 s"), "visc");
   expect_sound(c, "800 cP");
+}
+
+// A particle that loses all its bonds: four pre-existing open cracks box in a 0.3 m square
+// 0.6 m above the first cluster, on the path its fracture takes, so the discs inside float
+// free (held only by the weak anchor springs and contacts) while fluid reaches them. The run
+// owes the same soundness; the test first checks the scene really isolates a particle.
+TEST(Wells, ParticleWithoutBondsStaysSound) {
+  std::string text = block(kStress, "10 cP", "100 nD", "cemented", kOneStage, "00", "free", "30 s");
+  text +=
+      "cracks:\n"
+      "  - {center: [3.5 m, 2.45 m], length: 0.4 m}\n"
+      "  - {center: [3.5 m, 2.75 m], length: 0.4 m}\n"
+      "  - {center: [3.35 m, 2.6 m], length: 0.4 m, angle: 90 deg}\n"
+      "  - {center: [3.65 m, 2.6 m], length: 0.4 m, angle: 90 deg}\n";
+  const RunResult r = run_text(text, "island");
+  std::vector<int> intact(r.packing.size(), 0);
+  for (std::size_t b = 0; b < r.packing.bonds.size(); ++b)
+    if (r.bond_state[b] == BondState::kIntact) {
+      ++intact[r.packing.bonds[b].i];
+      ++intact[r.packing.bonds[b].j];
+    }
+  int isolated = 0;
+  for (std::size_t i = 0; i < r.packing.size(); ++i)
+    if (intact[i] == 0 && std::abs(r.packing.x[i] - 3.5) < 0.15 &&
+        std::abs(r.packing.y[i] - 2.6) < 0.15)
+      ++isolated;
+  std::printf("particles without bonds inside the box: %d\n", isolated);
+  ASSERT_GE(isolated, 1);
+  expect_sound(r, "bondless particle");
 }
 
 // Same seed, same result: two runs of the same coupled scene agree bit for bit (the solver
