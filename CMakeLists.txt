@@ -34,14 +34,8 @@ require_package(fmt libfmt-dev)
 require_package(nlohmann_json nlohmann-json3-dev)
 require_package(Threads libc6-dev)
 
-# Version string recorded in every output: project version plus the git commit when known.
-execute_process(COMMAND git describe --always --dirty --abbrev=12
-  WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
-  OUTPUT_VARIABLE FRACPIPE_GIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT FRACPIPE_GIT)
-  set(FRACPIPE_GIT "unknown")
-endif()
-set(FRACPIPE_VERSION "${PROJECT_VERSION}+${FRACPIPE_GIT}")
+# Version string recorded in every output: project version plus the git commit, taken at
+# build time by cmake/version.cmake (common/CMakeLists.txt), so it follows new commits.
 
 add_subdirectory(common)
 add_subdirectory(fracsim)
