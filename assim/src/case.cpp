@@ -22,6 +22,10 @@ const common::Schema& assim_schema() {
   static const common::Schema schema = [] {
     common::Schema s;
     s.integer("seed", 1, "Seed of every random stream (prior, model error, perturbations).");
+    s.choice("forward", {"builtin", "openfoam"}, "builtin",
+             "Forward model of the members: the built-in solver (flow/builtin.hpp) or "
+             "OpenFOAM's fracpipeDarcyFoam (flow/openfoam.hpp), one case folder per member, "
+             "restarted from its edited latest time folder each cycle. The same equation.");
     s.section("grid", "2D Cartesian grid (plan view, one layer).");
     for (const char* k : {"grid.nx", "grid.ny"}) {
       auto& n = s.integer(k, std::nullopt, "Cells along x / y.");
@@ -110,6 +114,17 @@ const common::Schema& assim_schema() {
     en.min = 0;
     en.min_exclusive = true;
     en.max = 1;
+    s.choice("update.method", {"enkf", "esmda"}, "enkf",
+             "enkf: sequential EnKF, one update per cycle, members restart from their updated "
+             "state; esmda: ES-MDA (Emerick & Reynolds 2013), every member re-run from time 0 "
+             "over all assimilation cycles, parameters updated with all data at once, "
+             "update.esmda_iterations times with inflated observation errors.");
+    s.integer("update.esmda_iterations", 4,
+              "ES-MDA: number of assimilations Na (alpha_i = Na unless esmda_alphas is given).")
+        .min = 1;
+    s.string("update.esmda_alphas", "",
+             "ES-MDA: inflation factors 'a1,a2,...' (each >= 1, sum 1/alpha = 1); overrides "
+             "esmda_iterations.");
     s.section("queue", "Where members run.");
     s.choice("queue.kind", {"local", "slurm", "inline"}, "local",
              "local process pool, Slurm job arrays, or inline (inside the driver, no processes).");
@@ -190,6 +205,7 @@ Case load_case_text(const std::string& text, const std::string& name, const std:
   k.text = text;
   k.effective = c.effective_yaml();
   k.seed = c.integer("seed");
+  k.forward = c.string("forward");
   k.nx = static_cast<int>(c.integer("grid.nx"));
   k.ny = static_cast<int>(c.integer("grid.ny"));
   const auto ext = c.vector("grid.extent");
@@ -307,6 +323,35 @@ Case load_case_text(const std::string& text, const std::string& name, const std:
   if (k.hypotheses.empty()) k.hypotheses.push_back(Hypothesis{"plain", {}});
   k.analysis.solve = c.string("update.solve");
   k.analysis.svd_energy = c.number("update.svd_energy");
+  k.method = c.string("update.method");
+  {
+    const std::string text_alphas = c.string("update.esmda_alphas");
+    if (text_alphas.find_first_not_of(" ") == std::string::npos) {
+      const Eigen::VectorXd a =
+          esmda_alphas(static_cast<int>(c.integer("update.esmda_iterations")));
+      k.esmda_alphas.assign(a.data(), a.data() + a.size());
+    } else {
+      std::stringstream ss(text_alphas);
+      std::string item;
+      double inv = 0;
+      while (std::getline(ss, item, ',')) {
+        double a = 0;
+        try {
+          a = std::stod(item);
+        } catch (const std::exception&) {
+          throw c.error("update.esmda_alphas", "expected numbers 'a1,a2,...', got '" + item + "'");
+        }
+        if (!(a >= 1) || !std::isfinite(a))
+          throw c.error("update.esmda_alphas", fmt::format("each alpha must be >= 1, got {}", a));
+        k.esmda_alphas.push_back(a);
+        inv += 1 / a;
+      }
+      if (std::abs(inv - 1) > 1e-6)
+        throw c.error(
+            "update.esmda_alphas",
+            fmt::format("the sum of 1/alpha must be 1 (Emerick & Reynolds), got {:.6g}", inv));
+    }
+  }
   const std::string qk = c.string("queue.kind");
   k.inline_runs = qk == "inline";
   k.queue.kind = k.inline_runs ? "local" : qk;

@@ -75,7 +75,7 @@ struct TruthData {
 
 // Synthetic truth (seed 7.4.1.2): a field from the prior's variogram, the fractures, its own
 // initial pressure; measurements = its data + N(0, R).
-TruthData make_truth(const Case& c) {
+TruthData make_truth(const Case& c, const std::string& workdir) {
   TruthData t;
   GaussianField f(c.nx, c.ny, c.dx, c.dy, c.ln_k_sd, c.range);
   Rng rng({static_cast<std::uint64_t>(c.truth.seed), static_cast<std::uint64_t>(Stream::kTruth)});
@@ -86,7 +86,7 @@ TruthData make_truth(const Case& c) {
   in.cycles = c.cycles + c.forecast_cycles;
   in.ln_k = t.ln_k;
   in.pressure = Vec::Constant(c.cells(), c.truth.initial_pressure);
-  t.clean = forward_builtin(c, in).data;
+  t.clean = forward_run(c, in, workdir).data;
   Rng noise({static_cast<std::uint64_t>(c.truth.seed),
              static_cast<std::uint64_t>(Stream::kObservationNoise)});
   const Vec sd = c.data_variances().cwiseSqrt();
@@ -155,8 +155,12 @@ class Driver {
   nlohmann::json run() {
     const auto t0 = std::chrono::steady_clock::now();
     const Vec r = c_.data_variances();
-    for (int k = next_cycle_; k < c_.cycles; ++k) {
-      cycle(k, r);
+    const int records = esmda() ? static_cast<int>(c_.esmda_alphas.size()) : c_.cycles;
+    for (int k = next_cycle_; k < records; ++k) {
+      if (esmda())
+        esmda_iteration(k, r);
+      else
+        cycle(k, r);
       next_cycle_ = k + 1;
       save_state();
     }
@@ -202,7 +206,8 @@ class Driver {
         outcomes[i].name = fmt::format("{}-{}", c_.hypotheses[refs[i].h].name, refs[i].j);
         outcomes[i].attempts = 1;
         try {
-          out[refs[i].h][refs[i].j] = forward_builtin(c_, inputs[i]);
+          out[refs[i].h][refs[i].j] =
+              forward_run(c_, inputs[i], fs::absolute(member_dir(refs[i].h, refs[i].j)).string());
           outcomes[i].ok = true;
           outcomes[i].exit_code = 0;
         } catch (const std::exception& e) {
@@ -347,6 +352,100 @@ class Driver {
     fs::rename(ck_ + fmt::format("/cycles/{}.h5.tmp", k), ck_ + fmt::format("/cycles/{}.h5", k));
   }
 
+  bool esmda() const { return c_.method == "esmda"; }
+
+  // ES-MDA (Emerick & Reynolds 2013), iteration i: every member re-runs from t = 0 (the
+  // initial pressure) over all assimilation cycles; the parameters are updated with all
+  // K x nd data at once, the observation errors inflated by alpha_i (sum 1/alpha = 1).
+  // No model error (a smoother has no forecast step to add it to). The hypotheses enter
+  // through the prior: their open / sealed cells get the total shift the sequential
+  // trend of eq. 7.13 would apply over the cycles, sum_t +c1 e^{-t/tau1} / -c2 e^{-t/tau2}.
+  void esmda_iteration(int i, const Vec& r) {
+    const int n = c_.cells(), nd = c_.data(), N = c_.members, K = c_.cycles, W = K * nd;
+    const int I = static_cast<int>(c_.esmda_alphas.size());
+    const double alpha = c_.esmda_alphas[i];
+    if (i == 0)
+      for (std::size_t h = 0; h < ens_.size(); ++h) {
+        CovarianceMethod cm{c_.cm_mode, c_.c1, c_.tau1, c_.c2, c_.tau2, c_.hypotheses[h].cells};
+        Vec shift = Vec::Zero(n);
+        for (int t = 0; t < K; ++t) shift += cm.trend(t, n);
+        ens_[h].ln_k.colwise() += shift;
+      }
+    const auto outs = forward(0, K, fmt::format("esmda-{}", i + 1));
+    Rng pe_rng({static_cast<std::uint64_t>(c_.seed),
+                static_cast<std::uint64_t>(Stream::kPerturbation),
+                static_cast<std::uint64_t>(1000000 + i)});
+    Vec r_all(W), d_obs(W);
+    for (int k = 0; k < K; ++k) {
+      r_all.segment(k * nd, nd) = r;
+      d_obs.segment(k * nd, nd) = obs_.data.row(k).transpose();
+    }
+    const Mat D_all = perturb_observations(d_obs, r_all, N, alpha, pe_rng);
+    common::H5Writer w(ck_ + fmt::format("/cycles/{}.h5.tmp", i));
+    w.attribute("/", "time", K * c_.interval);
+    w.attribute("/", "alpha", alpha);
+    w.write("/observed", flat(d_obs));
+    const bool full = i % c_.ensemble_every == 0 || i == I - 1;
+    for (std::size_t h = 0; h < ens_.size(); ++h) {
+      Ensemble& e = ens_[h];
+      std::vector<int> cols;
+      for (int j = 0; j < N; ++j)
+        if (e.alive[j]) cols.push_back(j);
+      const int Na = static_cast<int>(cols.size());
+      Mat X(n + W, Na), D(W, Na);
+      for (int a = 0; a < Na; ++a) {
+        const int j = cols[a];
+        X.col(a).head(n) = e.ln_k.col(j);
+        for (int k = 0; k < K; ++k)
+          X.col(a).segment(n + k * nd, nd) = outs[h][j].data.row(k).transpose();
+        D.col(a) = D_all.col(j);
+      }
+      const Mat Xf = X;
+      AnalysisOptions opt = c_.analysis;
+      opt.alpha = alpha;
+      const AnalysisReport rep = enkf_analysis(X, D, r_all, opt);
+      Mat prior = Mat::Constant(n, N, NAN), post = Mat::Constant(n, N, NAN);
+      Mat pred = Mat::Constant(W, N, NAN), upd = Mat::Constant(W, N, NAN);
+      for (int a = 0; a < Na; ++a) {
+        const int j = cols[a];
+        prior.col(j) = Xf.col(a).head(n);
+        post.col(j) = X.col(a).head(n);
+        pred.col(j) = Xf.col(a).tail(W);
+        upd.col(j) = X.col(a).tail(W);
+        e.ln_k.col(j) = X.col(a).head(n);
+      }
+      const std::string g = "/" + c_.hypotheses[h].name;
+      auto sd = [](const Mat& Y) {
+        return Vec(((Y.colwise() - Y.rowwise().mean()).rowwise().squaredNorm() /
+                    std::max<double>(Y.cols() - 1, 1))
+                       .cwiseSqrt());
+      };
+      const Mat pf = Xf.topRows(n), pa = X.topRows(n);
+      w.write(g + "/prior_mean", flat(Vec(pf.rowwise().mean())));
+      w.write(g + "/prior_sd", flat(sd(pf)));
+      w.write(g + "/posterior_mean", flat(Vec(pa.rowwise().mean())));
+      w.write(g + "/posterior_sd", flat(sd(pa)));
+      w.write(g + "/predicted", flat(pred), W);
+      w.write(g + "/updated_data", flat(upd), W);
+      w.write(g + "/alive", std::vector<std::int32_t>(e.alive.begin(), e.alive.end()));
+      if (full) {
+        w.write(g + "/prior", flat(prior), n);
+        w.write(g + "/posterior", flat(post), n);
+      }
+      w.attribute(g, "solve", rep.solve);
+      w.attribute(g, "rank", static_cast<std::int64_t>(rep.rank));
+      w.attribute(g, "update_seconds", rep.seconds);
+      const Vec pm = Xf.bottomRows(W).rowwise().mean();
+      const double drms = std::sqrt(((pm - d_obs).array().square() / r_all.array()).mean());
+      spdlog::info(
+          "ES-MDA iteration {}/{} (alpha {:.3g}) {}: {} members, data misfit {:.3g} sd, update "
+          "{:.2g} s ({} rank {})",
+          i + 1, I, alpha, c_.hypotheses[h].name, Na, drms, rep.seconds, rep.solve, rep.rank);
+    }
+    w.close();
+    fs::rename(ck_ + fmt::format("/cycles/{}.h5.tmp", i), ck_ + fmt::format("/cycles/{}.h5", i));
+  }
+
   void save_state() {
     {
       common::H5Writer w(ck_ + "/state.h5.tmp");
@@ -370,12 +469,12 @@ class Driver {
 
   // Runs the model with one parameter field from t = 0 and the biased initial pressure over
   // every time with observations (seed 7.4.1.3 method 1).
-  Mat rerun(const Vec& ln_k, int cycles) const {
+  Mat rerun(const Vec& ln_k, int cycles, const std::string& name) const {
     MemberInput in;
     in.cycles = cycles;
     in.ln_k = ln_k;
     in.pressure = Vec::Constant(c_.cells(), c_.initial_pressure);
-    return forward_builtin(c_, in).data;
+    return forward_run(c_, in, fs::absolute(dir_ + "/runs/rerun-" + name).string()).data;
   }
 
   nlohmann::json finish(double seconds) {
@@ -385,7 +484,20 @@ class Driver {
     const int F = std::min(c_.forecast_cycles, T - K);
     // Forecast from the updated states (criterion 2 needs its first step).
     std::vector<std::vector<MemberOutput>> fc;
-    if (F > 0) fc = forward(K, F, "forecast");
+    if (F > 0) {
+      if (esmda()) {  // from t = 0 over the assimilation and forecast cycles; keep the forecast
+        fc = forward(0, K + F, "forecast");
+        for (auto& hv : fc)
+          for (auto& m : hv)
+            if (m.data.rows() == K + F) m.data = Mat(m.data.bottomRows(F));
+      } else {
+        fc = forward(K, F, "forecast");
+      }
+    }
+    // Records: one per assimilation cycle (enkf) or per ES-MDA iteration (each with the data
+    // of every cycle).
+    const int R = esmda() ? static_cast<int>(c_.esmda_alphas.size()) : K;
+    const int W = esmda() ? K * nd : nd;
     const bool synthetic = fs::exists(ck_ + "/truth.h5");
     Vec truth_ln_k;
     Mat truth_data;
@@ -400,7 +512,7 @@ class Driver {
     GaussianField prior(c_.nx, c_.ny, c_.dx, c_.dy, c_.ln_k_sd, c_.range);
     Rng rng({static_cast<std::uint64_t>(c_.seed), static_cast<std::uint64_t>(Stream::kPrior)});
     const Vec prior_mean = (prior.sample(rng, N).array() + c_.ln_k_mean).matrix().rowwise().mean();
-    const Mat rerun_prior = rerun(prior_mean, T);
+    const Mat rerun_prior = rerun(prior_mean, T, "prior");
     const double data_rms_initial = normalized_rms(rerun_prior, obs_T, sd);
 
     common::OutputDir out(dir_);
@@ -427,11 +539,11 @@ class Driver {
     }
     // Per-cycle records from the checkpoint: what an interrupted and resumed run writes is
     // exactly what an uninterrupted one does.
-    std::vector<Mat> post_mean(ens_.size(), Mat(K, n)), post_sd(ens_.size(), Mat(K, n)),
-        prior_mean_c(ens_.size(), Mat(K, n)), pred_mean(ens_.size(), Mat(K, nd)),
-        upd_mean(ens_.size(), Mat(K, nd));
+    std::vector<Mat> post_mean(ens_.size(), Mat(R, n)), post_sd(ens_.size(), Mat(R, n)),
+        prior_mean_c(ens_.size(), Mat(R, n)), pred_mean(ens_.size(), Mat(R, W)),
+        upd_mean(ens_.size(), Mat(R, W));
     std::vector<Vec> last_upd(ens_.size());
-    for (int k = 0; k < K; ++k) {
+    for (int k = 0; k < R; ++k) {
       common::H5Reader cr(ck_ + fmt::format("/cycles/{}.h5", k));
       const std::string top = fmt::format("/cycles/{}", k);
       w.write(top + "/time", std::vector<double>{cr.read_double_attribute("/", "time")});
@@ -449,19 +561,19 @@ class Driver {
             }
           return Vec(s / std::max(cnt, 1));
         };
-        const Mat pred = unflat(cr.read_double(g + "/predicted"), nd, N);
-        const Mat upd = unflat(cr.read_double(g + "/updated_data"), nd, N);
+        const Mat pred = unflat(cr.read_double(g + "/predicted"), W, N);
+        const Mat upd = unflat(cr.read_double(g + "/updated_data"), W, N);
         pred_mean[h].row(k) = mean_of(pred).transpose();
         upd_mean[h].row(k) = mean_of(upd).transpose();
-        if (k == K - 1) last_upd[h] = mean_of(upd);
+        if (k == R - 1) last_upd[h] = mean_of(upd).tail(nd);  // the last cycle's data
         prior_mean_c[h].row(k) = unflat(cr.read_double(g + "/prior_mean"), n, 1).col(0).transpose();
         post_mean[h].row(k) =
             unflat(cr.read_double(g + "/posterior_mean"), n, 1).col(0).transpose();
         post_sd[h].row(k) = unflat(cr.read_double(g + "/posterior_sd"), n, 1).col(0).transpose();
         const bool full = cr.exists(g + "/prior");
         const std::string dst = h == 0 ? top : hg;  // /cycles/<k> is the first hypothesis
-        w.write(dst + "/predicted", cr.read_double(g + "/predicted"), nd);
-        w.write(dst + "/updated_data", cr.read_double(g + "/updated_data"), nd);
+        w.write(dst + "/predicted", cr.read_double(g + "/predicted"), W);
+        w.write(dst + "/updated_data", cr.read_double(g + "/updated_data"), W);
         if (full) {
           w.write(dst + "/prior", cr.read_double(g + "/prior"), n);
           w.write(dst + "/posterior", cr.read_double(g + "/posterior"), n);
@@ -475,13 +587,13 @@ class Driver {
       w.write(g + "/prior_mean", flat_rows(prior_mean_c[h]), n);
       w.write(g + "/posterior_mean", flat_rows(post_mean[h]), n);
       w.write(g + "/posterior_sd", flat_rows(post_sd[h]), n);
-      w.write(g + "/predicted_mean", flat_rows(pred_mean[h]), nd);
-      w.write(g + "/updated_data_mean", flat_rows(upd_mean[h]), nd);
+      w.write(g + "/predicted_mean", flat_rows(pred_mean[h]), W);
+      w.write(g + "/updated_data_mean", flat_rows(upd_mean[h]), W);
       w.write(g + "/open_cells", std::vector<std::int32_t>(c_.hypotheses[h].cells.open.begin(),
                                                            c_.hypotheses[h].cells.open.end()));
       w.write(g + "/sealed_cells", std::vector<std::int32_t>(c_.hypotheses[h].cells.sealed.begin(),
                                                              c_.hypotheses[h].cells.sealed.end()));
-      const Vec final_mean = post_mean[h].row(K - 1).transpose();
+      const Vec final_mean = post_mean[h].row(R - 1).transpose();
       nlohmann::json hj = {{"name", c_.hypotheses[h].name}};
       // Criterion 2 (Table 7.1): jump from the last updated data to the first forecast.
       double consistency = NAN;
@@ -504,7 +616,7 @@ class Driver {
         hj["first_predicted"] = std::vector<double>(first.data(), first.data() + nd);
       }
       // Criterion 1 (Table 7.2, eq. 7.15): re-run the updated field from t = 0.
-      const Mat rr = rerun(final_mean, T);
+      const Mat rr = rerun(final_mean, T, c_.hypotheses[h].name);
       w.write(g + "/rerun", flat_rows(rr), nd);
       const double rms = normalized_rms(rr, obs_T, sd);
       nlohmann::json per_well = nlohmann::json::object();
@@ -541,6 +653,9 @@ class Driver {
     nlohmann::json s = common::summary_header(c_.seed, c_.text);
     s["members"] = N;
     s["cycles"] = K;
+    s["forward"] = c_.forward;
+    s["method"] = c_.method;
+    if (esmda()) s["esmda_alphas"] = c_.esmda_alphas;
     s["forecast_cycles"] = F;
     s["queue"] = c_.inline_runs ? "inline" : c_.queue.kind;
     // A failure recorded twice (kill between checkpoint files, then resume) is listed once.
@@ -603,7 +718,8 @@ nlohmann::json run_case(const std::string& case_path, const std::string& out_dir
   Observations obs;
   std::unique_ptr<TruthData> truth;
   if (c.truth.enabled) {
-    truth = std::make_unique<TruthData>(make_truth(c));
+    truth = std::make_unique<TruthData>(
+        make_truth(c, fs::absolute(fs::path(out_dir) / "runs" / "truth").string()));
     obs = truth->obs;
   } else {
     obs = read_observations_csv(c, c.observations_file);

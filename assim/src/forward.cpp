@@ -7,6 +7,7 @@
 
 #include "common/error.hpp"
 #include "common/h5.hpp"
+#include "flow/openfoam.hpp"
 
 namespace assim {
 
@@ -42,6 +43,66 @@ MemberOutput forward_builtin(const Case& c, const MemberInput& in) {
   if (!out.data.allFinite() || !out.pressure.allFinite())
     throw common::RunError("forward run produced non-finite values");
   return out;
+}
+
+MemberOutput forward_openfoam(const Case& c, const MemberInput& in, const std::string& workdir) {
+  namespace foam = flow::openfoam;
+  if (in.delay_s > 0) std::this_thread::sleep_for(std::chrono::duration<double>(in.delay_s));
+  if (in.fail) throw common::RunError("forward run failed on purpose (testing.fail_members)");
+  if (in.ln_k.size() != c.cells() || in.pressure.size() != c.cells())
+    throw common::RunError("member input has the wrong number of cells");
+  if (workdir.empty()) throw common::RunError("forward openfoam: no member folder");
+  const std::string dir = (std::filesystem::path(workdir) / "openfoam").string();
+  const int steps = in.cycles * c.steps_per_cycle;
+  const double dt = c.interval / c.steps_per_cycle;
+  const flow::Grid g = c.grid(in.ln_k);
+  bool restart = false;
+  if (in.t0 > 0 && std::filesystem::exists(dir + "/system/controlDict")) {
+    const auto times = foam::time_folders(dir);
+    if (!times.empty() && std::abs(std::stod(times.back()) - in.t0) <= 1e-6 * c.interval) {
+      foam::write_pressure(dir, times.back(), to_vec(in.pressure));
+      foam::write_permeability(dir, times.back(), g.kx, g.ky, g.kz);
+      foam::extend(dir, steps);
+      restart = true;
+    }
+  }
+  if (!restart) {
+    foam::Case fc;
+    fc.grid = g;
+    fc.fluid = c.fluid;
+    fc.wells = c.flow_wells();
+    fc.initial_pressure = to_vec(in.pressure);
+    fc.dt = dt;
+    fc.steps = steps;
+    foam::Options o;
+    o.write_interval = steps;  // only the end of the run is needed (the next restart)
+    if (std::filesystem::exists(dir)) std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir);
+    foam::write_case(dir, fc, o);
+  }
+  foam::run(dir);
+  const flow::Series s = foam::read_results(dir, false);
+  const auto times = foam::time_folders(dir);
+  const std::size_t total = s.time.size();
+  if (total < static_cast<std::size_t>(steps) || s.rate.size() != c.wells.size())
+    throw common::RunError(dir + ": fewer solver steps or wells in postProcessing than expected");
+  MemberOutput out;
+  out.data.resize(in.cycles, c.data());
+  for (int k = 0; k < in.cycles; ++k) {
+    const std::size_t row =
+        total - steps + static_cast<std::size_t>((k + 1) * c.steps_per_cycle) - 1;
+    for (int w = 0; w < c.data(); ++w)
+      out.data(k, w) = c.wells[w].kind == WellKind::kProducer ? -s.rate[w][row] : s.bhp[w][row];
+  }
+  out.pressure = to_eigen(foam::read_scalar_field(dir, times.back(), "p"));
+  if (!out.data.allFinite() || !out.pressure.allFinite())
+    throw common::RunError(dir + ": forward run produced non-finite values");
+  return out;
+}
+
+MemberOutput forward_run(const Case& c, const MemberInput& in, const std::string& workdir) {
+  if (c.forward == "openfoam") return forward_openfoam(c, in, workdir);
+  return forward_builtin(c, in);
 }
 
 void write_member_input(const std::string& dir, const std::string& case_path,
@@ -92,7 +153,7 @@ int member_main(const std::string& dir) {
       in.delay_s = r.read_double_attribute("/", "delay_s");
     }
     const Case c = load_case(case_path, false);
-    const MemberOutput o = forward_builtin(c, in);
+    const MemberOutput o = forward_run(c, in, dir);
     const std::string path = dir + "/output.h5";
     {
       common::H5Writer w(path + ".tmp");

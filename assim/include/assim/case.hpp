@@ -44,6 +44,7 @@ struct Truth {
 struct Case {
   std::string file, dir, text, effective;  // dir: folder of the file (relative paths)
   long seed = 0;
+  std::string forward = "builtin";  // "builtin" | "openfoam"
   int nx = 0, ny = 0;
   double dx = 0, dy = 0, thickness = 0, porosity = 0;
   flow::Fluid fluid;
@@ -61,6 +62,8 @@ struct Case {
   std::string cm_mode = "trend";
   std::vector<Hypothesis> hypotheses;
   AnalysisOptions analysis;
+  std::string method = "enkf";       // "enkf" (sequential) | "esmda" (re-runs from t = 0)
+  std::vector<double> esmda_alphas;  // ES-MDA inflation factors, sum 1/alpha = 1
   QueueOptions queue;
   bool inline_runs = false;  // queue.kind = inline: members run inside the driver
   int ensemble_every = 1;
