@@ -125,6 +125,11 @@ const common::Schema& assim_schema() {
     s.string("update.esmda_alphas", "",
              "ES-MDA: inflation factors 'a1,a2,...' (each >= 1, sum 1/alpha = 1); overrides "
              "esmda_iterations.");
+    s.quantity("update.esmda_initial_pressure_sd", kPressure, "0 Pa",
+               "ES-MDA: the uniform initial pressure is a parameter too, prior N(initial_pressure, "
+               "this^2); 0 = known. (The sequential EnKF corrects a biased initial pressure "
+               "through the state; re-runs from t = 0 cannot.)")
+        .min = 0;
     s.section("queue", "Where members run.");
     s.choice("queue.kind", {"local", "slurm", "inline"}, "local",
              "local process pool, Slurm job arrays, or inline (inside the driver, no processes).");
@@ -324,6 +329,7 @@ Case load_case_text(const std::string& text, const std::string& name, const std:
   k.analysis.solve = c.string("update.solve");
   k.analysis.svd_energy = c.number("update.svd_energy");
   k.method = c.string("update.method");
+  k.esmda_p0_sd = c.quantity("update.esmda_initial_pressure_sd");
   {
     const std::string text_alphas = c.string("update.esmda_alphas");
     if (text_alphas.find_first_not_of(" ") == std::string::npos) {

@@ -127,6 +127,13 @@ class Driver {
     Ensemble e;
     e.ln_k = prior.sample(rng, c_.members).array() + c_.ln_k_mean;
     e.pressure = Mat::Constant(c_.cells(), c_.members, c_.initial_pressure);
+    if (esmda() && c_.esmda_p0_sd > 0) {  // the initial pressure as an ES-MDA parameter
+      Rng prng(
+          {static_cast<std::uint64_t>(c_.seed), static_cast<std::uint64_t>(Stream::kPrior), 2});
+      const Mat z = prng.normal_matrix(1, c_.members);
+      for (int j = 0; j < c_.members; ++j)
+        e.pressure.col(j).setConstant(c_.initial_pressure + c_.esmda_p0_sd * z(0, j));
+    }
     e.alive.assign(c_.members, 1);
     ens_.assign(c_.hypotheses.size(), e);
     next_cycle_ = 0;
@@ -362,6 +369,7 @@ class Driver {
   // trend of eq. 7.13 would apply over the cycles, sum_t +c1 e^{-t/tau1} / -c2 e^{-t/tau2}.
   void esmda_iteration(int i, const Vec& r) {
     const int n = c_.cells(), nd = c_.data(), N = c_.members, K = c_.cycles, W = K * nd;
+    const int P = c_.esmda_p0_sd > 0 ? 1 : 0;  // the initial pressure row, when estimated
     const int I = static_cast<int>(c_.esmda_alphas.size());
     const double alpha = c_.esmda_alphas[i];
     if (i == 0)
@@ -392,12 +400,13 @@ class Driver {
       for (int j = 0; j < N; ++j)
         if (e.alive[j]) cols.push_back(j);
       const int Na = static_cast<int>(cols.size());
-      Mat X(n + W, Na), D(W, Na);
+      Mat X(n + P + W, Na), D(W, Na);
       for (int a = 0; a < Na; ++a) {
         const int j = cols[a];
         X.col(a).head(n) = e.ln_k.col(j);
+        if (P) X(n, a) = e.pressure(0, j);
         for (int k = 0; k < K; ++k)
-          X.col(a).segment(n + k * nd, nd) = outs[h][j].data.row(k).transpose();
+          X.col(a).segment(n + P + k * nd, nd) = outs[h][j].data.row(k).transpose();
         D.col(a) = D_all.col(j);
       }
       const Mat Xf = X;
@@ -413,6 +422,7 @@ class Driver {
         pred.col(j) = Xf.col(a).tail(W);
         upd.col(j) = X.col(a).tail(W);
         e.ln_k.col(j) = X.col(a).head(n);
+        if (P) e.pressure.col(j).setConstant(X(n, a));
       }
       const std::string g = "/" + c_.hypotheses[h].name;
       auto sd = [](const Mat& Y) {
@@ -425,6 +435,10 @@ class Driver {
       w.write(g + "/prior_sd", flat(sd(pf)));
       w.write(g + "/posterior_mean", flat(Vec(pa.rowwise().mean())));
       w.write(g + "/posterior_sd", flat(sd(pa)));
+      if (P) {
+        w.write(g + "/initial_pressure_prior", flat(Vec(Xf.row(n).transpose())));
+        w.write(g + "/initial_pressure_posterior", flat(Vec(X.row(n).transpose())));
+      }
       w.write(g + "/predicted", flat(pred), W);
       w.write(g + "/updated_data", flat(upd), W);
       w.write(g + "/alive", std::vector<std::int32_t>(e.alive.begin(), e.alive.end()));
@@ -469,11 +483,11 @@ class Driver {
 
   // Runs the model with one parameter field from t = 0 and the biased initial pressure over
   // every time with observations (seed 7.4.1.3 method 1).
-  Mat rerun(const Vec& ln_k, int cycles, const std::string& name) const {
+  Mat rerun(const Vec& ln_k, int cycles, const std::string& name, double p0) const {
     MemberInput in;
     in.cycles = cycles;
     in.ln_k = ln_k;
-    in.pressure = Vec::Constant(c_.cells(), c_.initial_pressure);
+    in.pressure = Vec::Constant(c_.cells(), p0);
     return forward_run(c_, in, fs::absolute(dir_ + "/runs/rerun-" + name).string()).data;
   }
 
@@ -512,7 +526,7 @@ class Driver {
     GaussianField prior(c_.nx, c_.ny, c_.dx, c_.dy, c_.ln_k_sd, c_.range);
     Rng rng({static_cast<std::uint64_t>(c_.seed), static_cast<std::uint64_t>(Stream::kPrior)});
     const Vec prior_mean = (prior.sample(rng, N).array() + c_.ln_k_mean).matrix().rowwise().mean();
-    const Mat rerun_prior = rerun(prior_mean, T, "prior");
+    const Mat rerun_prior = rerun(prior_mean, T, "prior", c_.initial_pressure);
     const double data_rms_initial = normalized_rms(rerun_prior, obs_T, sd);
 
     common::OutputDir out(dir_);
@@ -616,7 +630,21 @@ class Driver {
         hj["first_predicted"] = std::vector<double>(first.data(), first.data() + nd);
       }
       // Criterion 1 (Table 7.2, eq. 7.15): re-run the updated field from t = 0.
-      const Mat rr = rerun(final_mean, T, c_.hypotheses[h].name);
+      // ES-MDA with an estimated initial pressure re-runs from its posterior mean; otherwise
+      // from the (biased) initial pressure of the model (seed 7.4.1.3 method 1).
+      double p0 = c_.initial_pressure;
+      if (esmda() && c_.esmda_p0_sd > 0) {
+        double sum = 0;
+        int cnt = 0;
+        for (int j = 0; j < N; ++j)
+          if (ens_[h].alive[j]) {
+            sum += ens_[h].pressure(0, j);
+            ++cnt;
+          }
+        p0 = sum / std::max(cnt, 1);
+        hj["initial_pressure_final_Pa"] = p0;
+      }
+      const Mat rr = rerun(final_mean, T, c_.hypotheses[h].name, p0);
       w.write(g + "/rerun", flat_rows(rr), nd);
       const double rms = normalized_rms(rr, obs_T, sd);
       nlohmann::json per_well = nlohmann::json::object();

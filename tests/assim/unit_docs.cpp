@@ -14,7 +14,8 @@ TEST(AssimDocs, KeyReferenceMatchesDeclaredKeys) {
 
 TEST(AssimDocs, ShippedCasesAreValid) {
   for (const char* f :
-       {"/cases/ch7/accurate.yaml", "/cases/ch7/hypotheses.yaml", "/cases/ch7/reduced.yaml"}) {
+       {"/cases/ch7/accurate.yaml", "/cases/ch7/hypotheses.yaml", "/cases/ch7/reduced.yaml",
+        "/cases/ch7/openfoam.yaml", "/cases/ch7/esmda.yaml"}) {
     assim::Case c;
     EXPECT_NO_THROW(c = assim::load_case(std::string(FRACPIPE_SOURCE_DIR) + f)) << f;
     EXPECT_EQ(c.cells(), 400);

@@ -64,6 +64,7 @@ struct Case {
   AnalysisOptions analysis;
   std::string method = "enkf";       // "enkf" (sequential) | "esmda" (re-runs from t = 0)
   std::vector<double> esmda_alphas;  // ES-MDA inflation factors, sum 1/alpha = 1
+  double esmda_p0_sd = 0;            // ES-MDA: sd of the initial pressure parameter (Pa)
   QueueOptions queue;
   bool inline_runs = false;  // queue.kind = inline: members run inside the driver
   int ensemble_every = 1;
