@@ -12,7 +12,7 @@ stages:
   standin:
     kind: command
     inputs: [../cases/ch6/standin_fractures.py]
-    run: [python3, ../cases/ch6/standin_fractures.py, "${out}"]
+    run: [/usr/bin/python3, ../cases/ch6/standin_fractures.py, "${out}"]
     outputs: [standin_sr05.h5, standin_sr09.h5]
   map_case1_nonplanar:
     kind: mapper

@@ -33,7 +33,20 @@ namespace {
 const fs::path kSrc = FRACPIPE_SOURCE_DIR;
 const fs::path kBin = FRACPIPE_BINARY_DIR;
 const fs::path kWorkflow = kBin / "workflows" / "workflow";
-const char* const kQuickstartStages[] = {"frac", "map", "darcy", "mask", "enkf"};
+const char* const kQuickstartStages[] = {"frac",  "frac_figure",  "map",  "map_figure",
+                                         "darcy", "darcy_figure", "mask", "enkf"};
+// The figures the quickstart draws (folder/file), each a PNG the runner lists at the end.
+const char* const kQuickstartFigures[] = {
+    "frac_figure/fractures.png",    "frac_figure/fields.png",      "frac_figure/wellbore.png",
+    "frac_figure/events.png",       "map_figure/grid.png",         "darcy_figure/production.png",
+    "enkf/figures/ln_k_mapped.png", "enkf/figures/fans_mapped.png"};
+
+// A PNG file: its 8-byte signature, and more than a header (an empty plot is ~5 kB).
+bool is_png(const fs::path& p) {
+  if (!fs::exists(p)) return false;
+  const std::string head = slurp(p).substr(0, 8);
+  return head == "\x89PNG\r\n\x1a\n" && fs::file_size(p) > 5000;
+}
 
 struct Result {
   int status = -1;
@@ -99,12 +112,12 @@ void datasets(const common::H5Reader& h, const std::string& group, std::vector<s
   }
 }
 
-// fracsim with flow is not bit-reproducible from run to run: two runs of
-// cases/injection_small.yaml break the same bonds in the same order but their floating-point
-// fields differ by up to 3e-14 of each field's largest magnitude (measured; its determinism
-// test covers dry scenes). So "the same files" means: the same datasets, shapes and integer
-// data exactly, and floating-point data within kRel of the field's largest magnitude.
-constexpr double kRel = 1e-12;
+// fracsim is bit-deterministic for the same scene and seed (also with flow), the mapper and
+// assim are deterministic, and the OpenFOAM solver then gets identical input. So "the same
+// files" means identical: the same datasets, shapes and values (measured: all 66 datasets of
+// result.h5, every one of grid.h5, mask/grid.h5 and the 113 of assim.h5 bit for bit, the
+// OpenFOAM case, the Eclipse deck and the solver's CSV files byte for byte).
+constexpr double kRel = 0;
 
 // Largest |a - b| relative to the largest |a| of the field (0 when both are all zero).
 double field_difference(const std::vector<double>& a, const std::vector<double>& b) {
@@ -265,7 +278,13 @@ TEST_F(Workflow, QuickstartRunsThenSkipsEveryStageThenForceRerunsAll) {
   // Nothing left in the runner's work area, and where things are is printed.
   EXPECT_TRUE(fs::is_empty(out / ".workflow" / "tmp"));
   EXPECT_NE(first.out.find((out / "darcy").string()), std::string::npos) << first.out;
-  EXPECT_NE(first.out.find("figures:"), std::string::npos) << first.out;
+  EXPECT_NE(first.out.find("figures:\n"), std::string::npos) << first.out;
+  for (const char* f : kQuickstartFigures) {
+    EXPECT_TRUE(is_png(out / f)) << f;
+    EXPECT_NE(first.out.find("  " + (out / f).string() + "\n"), std::string::npos)
+        << f << " not listed\n"
+        << first.out;
+  }
   EXPECT_NE(first.out.find("logs: " + (out / "logs").string()), std::string::npos) << first.out;
 
   const auto mtime = fs::last_write_time(out / "frac" / "result.h5");
@@ -522,15 +541,13 @@ TEST_F(Workflow, MakefileGivesTheSameFilesAsTheWorkflow) {
     expect_same_text(a / "map" / "openfoam" / f, b / "map" / "openfoam" / f, kRel);
   expect_same_text(a / "map" / "eclipse" / "QUICKSTART.DATA",
                    b / "map" / "eclipse" / "QUICKSTART.DATA", kRel);
-  // The Darcy run's results. The solver iterates to a 1e-10 residual, so inputs that differ
-  // at 1e-14 may end after a different number of iterations: measured 6e-8 apart in the
-  // rates and 6e-8 in the mass-balance relative error (a small difference of large numbers).
+  // The Darcy run's results, every cell as text (no tolerance).
   const fs::path pa = a / "darcy" / "case" / "postProcessing",
                  pb = b / "darcy" / "case" / "postProcessing";
-  expect_same_csv(pa / "wells.csv", pb / "wells.csv", {{"rate", {1e-6, 0}}});
-  expect_same_csv(
-      pa / "balance.csv", pb / "balance.csv",
-      {{"accumulation", {1e-6, 0}}, {"injected", {1e-6, 0}}, {"relative_error", {0, 1e-6}}});
+  expect_same_csv(pa / "wells.csv", pb / "wells.csv", {});
+  expect_same_csv(pa / "balance.csv", pb / "balance.csv", {});
+  // The Makefile draws the same figures.
+  for (const char* f : kQuickstartFigures) EXPECT_TRUE(is_png(b / f)) << f;
 }
 
 }  // namespace

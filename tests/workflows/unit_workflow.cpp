@@ -2,6 +2,7 @@
 // files (located errors), ${...} substitution, dependency order and cycles, content hashes
 // and the up-to-date decision, config overrides, and the generated key reference in
 // docs/workflows.md.
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -372,9 +373,36 @@ TEST(Load, TheShippedQuickstartIsValid) {
                                            opts("/tmp/wf-unit-q"));
   std::vector<std::string> order;
   for (auto i : wf.order) order.push_back(wf.stages[i].name);
-  EXPECT_EQ(order,
-            (std::vector<std::string>{"frac", "frac_figure", "map", "darcy", "mask", "enkf"}));
+  EXPECT_EQ(order, (std::vector<std::string>{"frac", "frac_figure", "map", "map_figure", "darcy",
+                                             "darcy_figure", "mask", "enkf"}));
   EXPECT_EQ(wf.find("darcy")->run[1][0], "/bin-of-test/fracpipeDarcyFoam");
+  // Each figure stage draws from its own stage's files and reruns when its script changes.
+  EXPECT_EQ(wf.find("frac_figure")->depends, std::vector<std::string>{"frac"});
+  EXPECT_EQ(wf.find("map_figure")->depends, std::vector<std::string>{"map"});
+  EXPECT_EQ(wf.find("darcy_figure")->depends, std::vector<std::string>{"darcy"});
+  const auto& inputs = wf.find("frac_figure")->inputs;
+  EXPECT_NE(std::find(inputs.begin(), inputs.end(), FRACPIPE_SOURCE_DIR "/fracsim/plot_fields.py"),
+            inputs.end());
+}
+
+TEST(Load, TheShippedChapter7WorkflowIsValid) {
+  const auto wf =
+      workflows::load_workflow(FRACPIPE_SOURCE_DIR "/workflows/ch7.yaml", opts("/tmp/wf-unit-7"));
+  std::vector<std::string> order;
+  for (auto i : wf.order) order.push_back(wf.stages[i].name);
+  EXPECT_EQ(order, (std::vector<std::string>{"reduced", "accurate", "hypotheses"}));
+  for (const char* name : {"reduced", "accurate", "hypotheses"}) {
+    const auto* s = wf.find(name);
+    ASSERT_NE(s, nullptr) << name;
+    EXPECT_EQ(s->kind, "assim");
+    EXPECT_EQ(s->config, FRACPIPE_SOURCE_DIR "/cases/ch7/" + std::string(name) + ".yaml");
+    EXPECT_EQ(s->out, "/tmp/wf-unit-7/" + std::string(name));
+    // Every stage asks assim for its figures.
+    bool figures = false;
+    for (const auto& [key, value] : s->set)
+      figures |= key == "output.figures" && value.as<std::string>() == "true";
+    EXPECT_TRUE(figures) << name;
+  }
 }
 
 TEST(Load, TheShippedChapter6WorkflowIsValid) {

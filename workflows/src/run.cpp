@@ -446,11 +446,14 @@ RunReport run_workflow(const Workflow& wf, const RunOptions& options, std::ostre
     const bool has = s.outcome == Outcome::kRan || s.outcome == Outcome::kSkipped;
     out << fmt::format("  {:<{}} {:<22} {}\n", s.name, width, outcome_name(s.outcome),
                        has ? st->out : s.reason);
-    if (has) {
+    if (has) {  // the stage's figures, sorted (directory order is arbitrary)
+      std::vector<std::string> figures;
       std::error_code ec;
       for (fs::recursive_directory_iterator it(st->out, ec), end; !ec && it != end;
            it.increment(ec))
-        if (it->path().extension() == ".png") report.figures.push_back(it->path().string());
+        if (it->path().extension() == ".png") figures.push_back(it->path().string());
+      std::sort(figures.begin(), figures.end());
+      report.figures.insert(report.figures.end(), figures.begin(), figures.end());
     }
   }
   if (report.figures.empty()) {
