@@ -7,3 +7,13 @@ if(TARGET workflows_integration_workflow)
     endif()
   endforeach()
 endif()
+
+# README.md followed literally in a fresh clone: `./setup.sh && build/workflows/workflow run
+# ...` (setup.sh builds everything from scratch there: ~20-40 min on 2 shared cores), then
+# its figures. A script test with the slow label (left out by `ctest -LE slow`); exit 77 is
+# a skip (a Debian package of setup.sh missing: the test never installs packages).
+add_test(NAME workflows_readme_fresh_clone_slow
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/readme_fresh_clone.sh ${PROJECT_SOURCE_DIR}
+                 ${PROJECT_BINARY_DIR}/test-tmp/workflows/readme_fresh_clone)
+set_tests_properties(workflows_readme_fresh_clone_slow PROPERTIES
+  LABELS integration_slow TIMEOUT 5400 SKIP_RETURN_CODE 77)
