@@ -2,8 +2,8 @@
 # 16 maps of cases/ch6, Table 6.1 cases 1-8, nonplanar = zigzag vs planar equivalent) ->
 # OPM Flow, one stage per map and per flow run, so editing one map reruns only its pair.
 #   build/workflows/workflow run workflows/ch6.yaml          (~3 min: 16 flow runs)
-# The same as cases/ch6/run_all.sh without its plots (cases/ch6/plot.py reads
-# cases/ch6/out/ only). STAND-IN FRACTURES (cases/ch6/README.md): standin_fractures.py writes
+# The same as cases/ch6/run_all.sh, with production curves of each run (stage
+# production_figures) instead of its plots (cases/ch6/plot.py reads cases/ch6/out/ only). STAND-IN FRACTURES (cases/ch6/README.md): standin_fractures.py writes
 # synthetic curving fractures, not fracsim output; it needs python3-h5py (setup.sh installs
 # it). flow runs as in run_all.sh, with --enable-well-operability-check=false.
 description: cases/ch6 maps (stand-in fractures) -> OPM Flow, nonplanar vs planar
@@ -206,3 +206,42 @@ stages:
     run: [flow, "${stages.map_case8_planar.out}/eclipse/CASE8_PLANAR.DATA", "--output-dir=${out}",
           --enable-well-operability-check=false]
     outputs: [CASE8_PLANAR.SMSPEC, CASE8_PLANAR.UNSMRY]
+  production_figures:
+    kind: command
+    description: production curves (FOPR, FOPT, FPR) of each flow run, workflows/plot_production.py
+    inputs:
+      - "${stages.flow_case1_nonplanar.out}/CASE1_NONPLANAR.UNSMRY"
+      - "${stages.flow_case1_planar.out}/CASE1_PLANAR.UNSMRY"
+      - "${stages.flow_case2_nonplanar.out}/CASE2_NONPLANAR.UNSMRY"
+      - "${stages.flow_case2_planar.out}/CASE2_PLANAR.UNSMRY"
+      - "${stages.flow_case3_nonplanar.out}/CASE3_NONPLANAR.UNSMRY"
+      - "${stages.flow_case3_planar.out}/CASE3_PLANAR.UNSMRY"
+      - "${stages.flow_case4_nonplanar.out}/CASE4_NONPLANAR.UNSMRY"
+      - "${stages.flow_case4_planar.out}/CASE4_PLANAR.UNSMRY"
+      - "${stages.flow_case5_nonplanar.out}/CASE5_NONPLANAR.UNSMRY"
+      - "${stages.flow_case5_planar.out}/CASE5_PLANAR.UNSMRY"
+      - "${stages.flow_case6_nonplanar.out}/CASE6_NONPLANAR.UNSMRY"
+      - "${stages.flow_case6_planar.out}/CASE6_PLANAR.UNSMRY"
+      - "${stages.flow_case7_nonplanar.out}/CASE7_NONPLANAR.UNSMRY"
+      - "${stages.flow_case7_planar.out}/CASE7_PLANAR.UNSMRY"
+      - "${stages.flow_case8_nonplanar.out}/CASE8_NONPLANAR.UNSMRY"
+      - "${stages.flow_case8_planar.out}/CASE8_PLANAR.UNSMRY"
+      - plot_production.py
+    run:
+      - [/usr/bin/python3, plot_production.py, "${stages.flow_case1_nonplanar.out}/CASE1_NONPLANAR", -o, "${out}/case1_nonplanar.png"]
+      - [/usr/bin/python3, plot_production.py, "${stages.flow_case1_planar.out}/CASE1_PLANAR", -o, "${out}/case1_planar.png"]
+      - [/usr/bin/python3, plot_production.py, "${stages.flow_case2_nonplanar.out}/CASE2_NONPLANAR", -o, "${out}/case2_nonplanar.png"]
+      - [/usr/bin/python3, plot_production.py, "${stages.flow_case2_planar.out}/CASE2_PLANAR", -o, "${out}/case2_planar.png"]
+      - [/usr/bin/python3, plot_production.py, "${stages.flow_case3_nonplanar.out}/CASE3_NONPLANAR", -o, "${out}/case3_nonplanar.png"]
+      - [/usr/bin/python3, plot_production.py, "${stages.flow_case3_planar.out}/CASE3_PLANAR", -o, "${out}/case3_planar.png"]
+      - [/usr/bin/python3, plot_production.py, "${stages.flow_case4_nonplanar.out}/CASE4_NONPLANAR", -o, "${out}/case4_nonplanar.png"]
+      - [/usr/bin/python3, plot_production.py, "${stages.flow_case4_planar.out}/CASE4_PLANAR", -o, "${out}/case4_planar.png"]
+      - [/usr/bin/python3, plot_production.py, "${stages.flow_case5_nonplanar.out}/CASE5_NONPLANAR", -o, "${out}/case5_nonplanar.png"]
+      - [/usr/bin/python3, plot_production.py, "${stages.flow_case5_planar.out}/CASE5_PLANAR", -o, "${out}/case5_planar.png"]
+      - [/usr/bin/python3, plot_production.py, "${stages.flow_case6_nonplanar.out}/CASE6_NONPLANAR", -o, "${out}/case6_nonplanar.png"]
+      - [/usr/bin/python3, plot_production.py, "${stages.flow_case6_planar.out}/CASE6_PLANAR", -o, "${out}/case6_planar.png"]
+      - [/usr/bin/python3, plot_production.py, "${stages.flow_case7_nonplanar.out}/CASE7_NONPLANAR", -o, "${out}/case7_nonplanar.png"]
+      - [/usr/bin/python3, plot_production.py, "${stages.flow_case7_planar.out}/CASE7_PLANAR", -o, "${out}/case7_planar.png"]
+      - [/usr/bin/python3, plot_production.py, "${stages.flow_case8_nonplanar.out}/CASE8_NONPLANAR", -o, "${out}/case8_nonplanar.png"]
+      - [/usr/bin/python3, plot_production.py, "${stages.flow_case8_planar.out}/CASE8_PLANAR", -o, "${out}/case8_planar.png"]
+    outputs: [case1_nonplanar.png, case1_planar.png, case2_nonplanar.png, case2_planar.png, case3_nonplanar.png, case3_planar.png, case4_nonplanar.png, case4_planar.png, case5_nonplanar.png, case5_planar.png, case6_nonplanar.png, case6_planar.png, case7_nonplanar.png, case7_planar.png, case8_nonplanar.png, case8_planar.png]

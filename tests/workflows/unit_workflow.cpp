@@ -408,8 +408,15 @@ TEST(Load, TheShippedChapter7WorkflowIsValid) {
 TEST(Load, TheShippedChapter6WorkflowIsValid) {
   const auto wf =
       workflows::load_workflow(FRACPIPE_SOURCE_DIR "/workflows/ch6.yaml", opts("/tmp/wf-unit-6"));
-  ASSERT_EQ(wf.stages.size(), 33u);  // stand-ins + 8 cases x 2 models x (map, flow)
+  // stand-ins + 8 cases x 2 models x (map, flow) + the production figures
+  ASSERT_EQ(wf.stages.size(), 34u);
   EXPECT_EQ(wf.stages[wf.order[0]].name, "standin");
+  const auto* figures = wf.find("production_figures");
+  ASSERT_NE(figures, nullptr);
+  EXPECT_EQ(wf.stages[wf.order.back()].name, "production_figures");
+  EXPECT_EQ(figures->depends.size(), 16u);
+  EXPECT_EQ(figures->run.size(), 16u);
+  EXPECT_EQ(figures->outputs.size(), 16u);
   const auto* f = wf.find("flow_case4_planar");
   ASSERT_NE(f, nullptr);
   EXPECT_EQ(f->depends, std::vector<std::string>{"map_case4_planar"});
