@@ -1,10 +1,13 @@
 #!/usr/bin/python3
 """Figure of a fracsim run with wells: the fracture pattern over the particles, coloured by
-aperture, and the wellbore pressure (with each cluster's share of the rate) against time.
+aperture, and the wellbore pressure (with each cluster's share of the rate) against time,
+breakdown marked at summary.json's breakdown pressure (the peak when there is none).
 
   fracsim/plot_fracsim.py RUN_DIR [RUN_DIR ...]      -> RUN_DIR/figure.png each
   fracsim/plot_fracsim.py RUN_DIR -o OUT.png         -> OUT.png
 """
+import json
+import os
 import sys
 
 import h5py
@@ -19,7 +22,18 @@ from matplotlib.colors import LogNorm  # noqa: E402
 M = 1.0  # plot in metres
 
 
+def breakdown_pressures(run):
+    """name -> breakdown pressure (Pa) from RUN/summary.json, when it has them."""
+    try:
+        with open(os.path.join(run, "summary.json")) as s:
+            return {w["name"]: w["breakdown_pressure_Pa"] for w in json.load(s).get("wellbores", [])
+                    if w.get("breakdown_pressure_Pa")}
+    except (OSError, ValueError, KeyError):
+        return {}
+
+
 def figure(run, out=None):
+    breakdown = breakdown_pressures(run)
     with h5py.File(f"{run}/result.h5", "r") as f:
         x, y = f["particles/x"][:] / M, f["particles/y"][:] / M
         fr = f["fractures"]
@@ -47,9 +61,12 @@ def figure(run, out=None):
     a.set_title("fracture pattern")
     for name, (t, p, cl, q) in wells.items():
         b.plot(t / 60, p / 1e6, label=f"{name} pressure")
-        k = int(np.argmax(p))
-        b.plot(t[k] / 60, p[k] / 1e6, "rv")
-        b.annotate(f"breakdown {p[k] / 1e6:.1f} MPa", (t[k] / 60, p[k] / 1e6),
+        # summary.json's breakdown pressure, at the sample nearest to it (else the peak)
+        pb = breakdown.get(name)
+        k = int(np.argmin(np.abs(p - pb))) if pb else int(np.argmax(p))
+        pb = pb or p[k]
+        b.plot(t[k] / 60, pb / 1e6, "rv")
+        b.annotate(f"breakdown {pb / 1e6:.1f} MPa", (t[k] / 60, pb / 1e6),
                    textcoords="offset points", xytext=(5, 5), fontsize=8)
         if cl:
             c2 = b.twinx()
