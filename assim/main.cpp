@@ -9,6 +9,7 @@
 #include "assim/case.hpp"
 #include "assim/driver.hpp"
 #include "assim/forward.hpp"
+#include "assim/opm_case.hpp"
 #include "common/error.hpp"
 #include "common/log.hpp"
 #include "common/version.hpp"
@@ -38,12 +39,16 @@ int main(int argc, char** argv) {
   common::setup_logging("assim", quiet);
   try {
     if (keys->parsed()) {
-      std::cout << assim::assim_schema().reference_markdown("assim keys");
+      std::cout << assim::assim_schema().reference_markdown("assim keys") << "\n"
+                << assim::opm_schema().reference_markdown("assim keys, forward: opm");
       return 0;
     }
     const std::string self = std::filesystem::read_symlink("/proc/self/exe").string();
     if (check->parsed()) {
-      (void)assim::load_case(case_path, true);
+      if (assim::is_opm_case_file(case_path))
+        (void)assim::load_opm_case(case_path);
+      else
+        (void)assim::load_case(case_path, true);
       std::cout << case_path << ": valid assimilation file\n";
       return 0;
     }

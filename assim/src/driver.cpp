@@ -10,6 +10,7 @@
 #include <spdlog/spdlog.h>
 
 #include "assim/forward.hpp"
+#include "assim/opm_case.hpp"
 #include "common/fs.hpp"
 #include "common/h5.hpp"
 #include "common/process.hpp"
@@ -739,6 +740,7 @@ class Driver {
 
 nlohmann::json run_case(const std::string& case_path, const std::string& out_dir,
                         const std::string& member_exe) {
+  if (is_opm_case_file(case_path)) return run_opm_case(case_path, out_dir, member_exe);
   // Everything that can be wrong with the input is found before DIR is touched.
   Case c = load_case(case_path, true);
   if (!c.inline_runs) (void)make_queue(c.queue);  // invalid queue options: InputError
@@ -767,6 +769,7 @@ nlohmann::json resume_case(const std::string& out_dir, const std::string& member
                              "no checkpoint here (expected checkpoint/meta.json and state.h5 "
                              "written by `assim run`)");
   const auto meta = nlohmann::json::parse(common::read_file(ck + "/meta.json"));
+  if (meta.value("forward", "") == "opm") return resume_opm_case(out_dir, member_exe);
   const Case c =
       load_case_text(common::read_file(ck + "/case.yaml"), meta["case_file"].get<std::string>(),
                      meta["case_dir"].get<std::string>(), true);

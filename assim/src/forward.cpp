@@ -5,6 +5,7 @@
 #include <iostream>
 #include <thread>
 
+#include "assim/opm_case.hpp"
 #include "common/error.hpp"
 #include "common/h5.hpp"
 #include "flow/openfoam.hpp"
@@ -140,6 +141,7 @@ MemberOutput read_member_output(const std::string& dir, const Case& c, int cycle
 
 int member_main(const std::string& dir) {
   try {
+    if (common::H5Reader(dir + "/input.h5").exists("/ln_multipliers")) return opm_member_main(dir);
     MemberInput in;
     std::string case_path;
     {

@@ -485,4 +485,112 @@ void write_restart_deck(const std::string& deck, const std::string& out_deck,
   if (!f) throw common::RunError("cannot write " + out_deck);
 }
 
+namespace {
+std::string read_deck(const std::string& deck) {
+  if (!fs::is_regular_file(deck))
+    throw common::InputError({deck, 0}, "deck", "Eclipse deck not found");
+  std::ifstream in(deck);
+  std::stringstream buf;
+  buf << in.rdbuf();
+  if (!in) throw common::RunError("cannot read " + deck);
+  return buf.str();
+}
+bool is_section(const std::string& n) {
+  return n == "RUNSPEC" || n == "GRID" || n == "EDIT" || n == "PROPS" || n == "REGIONS" ||
+         n == "SOLUTION" || n == "SUMMARY" || n == "SCHEDULE";
+}
+}  // namespace
+
+std::vector<int> deck_dimensions(const std::string& deck) {
+  for (const auto& k : split_deck(read_deck(deck)))
+    if (k.name == "DIMENS") {
+      const auto t = tokens(k);
+      try {
+        if (t.size() >= 3) return {std::stoi(t[0]), std::stoi(t[1]), std::stoi(t[2])};
+      } catch (const std::logic_error&) {
+      }
+      throw common::InputError({deck, k.line}, "DIMENS", "expected NX NY NZ /");
+    }
+  throw common::InputError({deck, 0}, "DIMENS", "the deck has no DIMENS");
+}
+
+void write_edited_deck(const std::string& deck, const std::string& out_deck, const DeckEdit& edit) {
+  const auto kws = split_deck(read_deck(deck));
+  const fs::path deck_dir = fs::absolute(deck).parent_path();
+  std::string out, section;
+  bool grid_seen = false, ended = false;
+  int steps = 0;  // report steps written so far
+  for (const auto& k : kws) {
+    if (is_section(k.name)) {
+      if (section == "GRID" && !edit.grid_append.empty()) out += edit.grid_append + "\n";
+      section = k.name;
+      if (section == "GRID") grid_seen = true;
+    }
+    if (k.name == "END") break;
+    std::vector<std::string> text = k.text;
+    if (k.name == "INCLUDE") {
+      const auto t = tokens(k);
+      if (t.empty()) throw common::InputError({deck, k.line}, "INCLUDE", "no file name");
+      fs::path p = unquote(t[0]);
+      if (p.is_relative()) p = deck_dir / p;
+      text = {"INCLUDE", " '" + p.string() + "' /"};
+    }
+    if (section == "SCHEDULE" && edit.report_steps > 0 && k.name == "TSTEP") {
+      std::vector<std::string> kept;
+      for (const auto& t : tokens(k)) {
+        if (t == "/") break;
+        const auto star = t.find('*');
+        try {
+          const int n = star == std::string::npos ? 1 : std::stoi(t.substr(0, star));
+          const std::string v = star == std::string::npos ? t : t.substr(star + 1);
+          (void)std::stod(v);
+          for (int r = 0; r < n && steps < edit.report_steps; ++r, ++steps) kept.push_back(v);
+        } catch (const std::logic_error&) {
+          throw common::InputError({deck, k.line}, "TSTEP", "not a number: " + t);
+        }
+      }
+      std::string line;
+      for (const auto& v : kept) line += " " + v;
+      text = {"TSTEP", line + " /"};
+      ended = steps >= edit.report_steps;
+    } else if (section == "SCHEDULE" && edit.report_steps > 0 && k.name == "DATES") {
+      std::vector<std::vector<std::string>> records(1);
+      for (const auto& s : tokens(k)) {
+        if (s == "/") {
+          if (records.back().empty()) break;
+          records.emplace_back();
+        } else {
+          records.back().push_back(s);
+        }
+      }
+      if (records.back().empty()) records.pop_back();
+      text = {"DATES"};
+      for (std::size_t i = 0; i < records.size() && steps < edit.report_steps; ++i, ++steps) {
+        std::string line;
+        for (const auto& s : records[i]) line += " " + s;
+        text.push_back(line + " /");
+      }
+      text.push_back("/");
+      ended = steps >= edit.report_steps;
+    }
+    for (const auto& line : text) out += line + "\n";
+    if (ended) break;
+  }
+  if (!grid_seen) throw common::InputError({deck, 0}, "GRID", "the deck has no GRID section");
+  if (edit.report_steps > 0 && steps < edit.report_steps)
+    throw common::InputError({deck, 0}, "SCHEDULE",
+                             "has " + std::to_string(steps) + " report steps, " +
+                                 std::to_string(edit.report_steps) + " were asked for");
+  out += "END\n";
+  std::error_code ec;
+  if (fs::path(out_deck).has_parent_path())
+    fs::create_directories(fs::path(out_deck).parent_path(), ec);
+  {
+    std::ofstream f(out_deck + ".tmp", std::ios::trunc);
+    f << out;
+    if (!f) throw common::RunError("cannot write " + out_deck);
+  }
+  fs::rename(out_deck + ".tmp", out_deck);
+}
+
 }  // namespace flow::opm

@@ -3,12 +3,16 @@
 #include <gtest/gtest.h>
 
 #include "assim/case.hpp"
+#include "assim/opm_case.hpp"
 #include "common/fs.hpp"
 
 TEST(AssimDocs, KeyReferenceMatchesDeclaredKeys) {
   const std::string doc = common::read_file(FRACPIPE_SOURCE_DIR "/docs/assim.md");
   const std::string ref = assim::assim_schema().reference_markdown("assim keys");
   EXPECT_NE(doc.find(ref), std::string::npos)
+      << "regenerate the key section of docs/assim.md with: build/assim/assim keys";
+  const std::string opm = assim::opm_schema().reference_markdown("assim keys, forward: opm");
+  EXPECT_NE(doc.find(opm), std::string::npos)
       << "regenerate the key section of docs/assim.md with: build/assim/assim keys";
 }
 

@@ -85,4 +85,26 @@ CellState read_restart_state(const std::string& case_path, int report_step);
 void write_restart_deck(const std::string& deck, const std::string& out_deck,
                         const CellState& state);
 
+// ---------------------------------------------------------------------------------------
+// Edited copies of a deck for ensemble runs from time zero (ES-MDA, assim/opm_case.hpp).
+
+// NX, NY, NZ of DIMENS. common::InputError (located in DECK) when it is missing or bad,
+// or when DECK does not exist.
+std::vector<int> deck_dimensions(const std::string& deck);
+
+struct DeckEdit {
+  // Inserted at the end of the GRID section (after everything the deck itself does
+  // there, INCLUDE files too), e.g. MULTIPLY records on PERMX. Empty: nothing.
+  std::string grid_append;
+  // > 0: the SCHEDULE ends (END) after this many report steps (TSTEP entries, DATES
+  // records); 0: the whole schedule.
+  int report_steps = 0;
+};
+
+// Writes OUT_DECK: a copy of DECK with the edits and INCLUDE paths made absolute (so
+// OUT_DECK may live in another folder). Throws common::InputError (located in DECK) when
+// the deck has no GRID section, or fewer report steps than asked; common::RunError when
+// a file cannot be read or written.
+void write_edited_deck(const std::string& deck, const std::string& out_deck, const DeckEdit& edit);
+
 }  // namespace flow::opm
