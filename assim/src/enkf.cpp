@@ -48,7 +48,7 @@ AnalysisReport enkf_analysis(Eigen::MatrixXd& X, const Eigen::MatrixXd& D,
   // Scaled data anomalies and innovations (seed 7.7: d_j - H x_j).
   const Eigen::MatrixXd S = rinv_sqrt.asDiagonal() * A.bottomRows(nd) / sq;
   const Eigen::MatrixXd innov = rinv_sqrt.asDiagonal() * (D - X.bottomRows(nd));
-  Eigen::MatrixXd Ginnov;  // (S S^T + I)^-1 innov
+  Eigen::MatrixXd W;  // N x N weights: X += A W
   AnalysisReport rep;
   rep.solve = solve;
   if (solve == "exact") {
@@ -57,10 +57,11 @@ AnalysisReport enkf_analysis(Eigen::MatrixXd& X, const Eigen::MatrixXd& D,
     Eigen::LLT<Eigen::MatrixXd> llt(C);
     if (llt.info() != Eigen::Success)
       throw std::runtime_error("enkf_analysis: H C H^T + R is not positive definite");
-    Ginnov = llt.solve(innov);
+    // X += A S^T G innov / sqrt(N - 1)
+    W = S.transpose() * llt.solve(innov) / sq;
     rep.rank = static_cast<int>(nd);
   } else {
-    Eigen::BDCSVD<Eigen::MatrixXd> svd(S, Eigen::ComputeThinU);
+    Eigen::BDCSVD<Eigen::MatrixXd> svd(S, Eigen::ComputeThinU | Eigen::ComputeThinV);
     const Eigen::VectorXd s = svd.singularValues();
     const double total = s.squaredNorm();
     Eigen::Index r = 0;
@@ -73,14 +74,18 @@ AnalysisReport enkf_analysis(Eigen::MatrixXd& X, const Eigen::MatrixXd& D,
       kept += s(r) * s(r);
       ++r;
     }
-    const Eigen::MatrixXd U = svd.matrixU().leftCols(r);
-    const Eigen::VectorXd f = s.head(r).array().square() / (1.0 + s.head(r).array().square());
-    // Woodbury: (I + U s^2 U^T)^-1 = I - U diag(s^2 / (1 + s^2)) U^T.
-    Ginnov = innov - U * (f.asDiagonal() * (U.transpose() * innov));
+    // The truncated S_r = U_r s_r V_r^T is used on both sides of the gain:
+    // S_r^T (S_r S_r^T + I)^-1 = V_r diag(s / (1 + s^2)) U_r^T (Woodbury). Truncating only
+    // the inverse and keeping the full S^T in front would give each dropped direction the
+    // weight s_i instead of s_i / (1 + s_i^2): with the many correlated data of ES-MDA
+    // (SPE9: 612 data, 12 members, s_i ~ 15 dropped at 0.99 energy) that blew the update
+    // up by orders of magnitude. Identical to the exact solve when nothing is truncated.
+    const Eigen::MatrixXd U = svd.matrixU().leftCols(r), V = svd.matrixV().leftCols(r);
+    const Eigen::VectorXd g = s.head(r).array() / (1.0 + s.head(r).array().square());
+    W = V * (g.asDiagonal() * (U.transpose() * innov)) / sq;
     rep.rank = static_cast<int>(r);
   }
-  // X += A S^T G innov / sqrt(N - 1): an N x N weight matrix, never n x n.
-  const Eigen::MatrixXd W = S.transpose() * Ginnov / sq;
+  // An N x N weight matrix, never n x n.
   X.noalias() += A * W;
   rep.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   (void)n;

@@ -4,8 +4,8 @@
 // assimilation re-runs each member from day 0 over the 30 days and updates ln k (and the
 // uniform initial pressure, a parameter here: the model's 3100 psi is biased, the truth
 // starts at 3000 psi, and a run from time zero cannot correct a state) with all 180 data.
-// Measured 2026-12-13: open-fracture ln k error 6.18 -> 0.65, parameter RMS 1.89 -> 0.39,
-// re-run data RMS 32.7 -> 1.05 sd (h2_up: 2.64), initial pressure 3004.8 psi, 0.4 s.
+// Measured 2026-12-13: open-fracture ln k error 6.18 -> 0.68, parameter RMS 1.89 -> 0.39,
+// re-run data RMS 32.7 -> 1.05 sd (h2_up: 2.84), initial pressure 3005.1 psi, 0.4-0.9 s.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -36,7 +36,7 @@ TEST(EsmdaValidation, Ch7ReRunsFromTimeZeroFindTheFractureAndTheInitialPressure)
             0.5 * h["open_fracture_error_initial"].get<double>());
   EXPECT_LE(h["parameter_rms_final"].get<double>(), 0.5 * s["parameter_rms_initial"].get<double>());
   EXPECT_LT(h["rms"].get<double>(), 0.1 * s["data_rms_initial"].get<double>());
-  // 3000 psi within 2 measurement sds (10 psi each); measured 4.8 psi off.
+  // 3000 psi within 2 measurement sds (10 psi each); measured 5.1 psi off.
   EXPECT_NEAR(h["initial_pressure_final_Pa"].get<double>() / 6894.757, 3000, 20);
   EXPECT_EQ(s["best_hypothesis"], "h1_true");
   EXPECT_EQ(s["best_by_consistency"], "h1_true");

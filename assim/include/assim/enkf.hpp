@@ -10,8 +10,9 @@
 // G = (S S^T + I)^-1. Nothing n x n is ever formed.
 //   exact: G by Cholesky of the nd x nd matrix S S^T + I (used when nd < N);
 //   svd:   thin SVD S = U Sigma V^T truncated to the leading singular values holding
-//          `svd_energy` of sum sigma^2; Woodbury gives G = I - U diag(s^2 / (1 + s^2)) U^T,
-//          which is exact when nothing is truncated (any nd) and costs O(nd N^2).
+//          `svd_energy` of sum sigma^2, S replaced by its truncation on both sides of the
+//          gain: S_r^T (S_r S_r^T + I)^-1 = V_r diag(s / (1 + s^2)) U_r^T (Woodbury); exact
+//          when nothing is truncated (any nd), O(nd N^2).
 // R is diagonal (independent measurement errors, seed 7.4.1). Perturbed observations
 // (stochastic EnKF, Burgers et al.): d_j = d_obs + eps_j, eps_j ~ N(0, alpha R).
 // ES-MDA (Emerick & Reynolds 2013) is the same analysis with R inflated by alpha_i, the
