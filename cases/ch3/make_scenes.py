@@ -8,7 +8,11 @@ Fixed by the seed: E = 40 GPa, nu = 0.269, 100 nD, porosity 0.1, S_Hmax = 48 MPa
 S_hmin = ratio x S_Hmax along x, 50 bbl/min, the viscosities, spacings and treatments.
 Chosen here (the seed does not say): critical strain 3e-4 (sd 10%), critical rotation
 5e-3 rad, the 100 ft formation height the 2D rate is spread over, pumping times, the
-perforation notch (2 well radii + 6 r_max), the wellbore radius (r_max). Run from the
+perforation notch (2 well radii + 6 r_max), the wellbore radius (r_max); the two-cluster
+simultaneous scenes split the rate equally between the clusters (rate_split: equal, the
+limit of limited-entry perforation friction: the seed's section 3.1.1 has both fractures
+initiate and grow together, which one shared wellbore pressure does not guarantee: at test
+resolution it let one fracture take nearly all the fluid). Run from the
 repository root:  cases/ch3/make_scenes.py  (the YAML files are committed).
 """
 import os
@@ -42,6 +46,7 @@ def scene(name, doc, wells, ratio=0.9, viscosity=10, modulus=40, strain=3.0e-4, 
                   f"    to: [190 ft, {w['y']} ft]",
                   f"    completion: {w.get('completion', 'cemented')}",
                   f"    shut_in: {w.get('shut_in', 'free')}",
+                  f"    rate_split: {w.get('rate_split', 'pressure')}",
                   "    clusters:"]
         for x, st in w["clusters"]:
             lines.append(f"      - {{at: [{x:g} ft, {w['y']} ft], stage: {st}}}")
@@ -63,7 +68,8 @@ def all_scenes(res):
             scene(f"two_simultaneous_{s}ft_ratio{ratio}",
                   f"two clusters {s} ft apart pumped together, S_hmin/S_Hmax = {ratio} "
                   "(section 3.1.1, Table 3.1)",
-                  [{"name": "W", "y": bottom, "clusters": cl}], ratio=ratio, res=res)
+                  [{"name": "W", "y": bottom, "clusters": cl, "rate_split": "equal"}],
+                  ratio=ratio, res=res)
     for treat in ("fixed", "free"):
         # The right cluster first for 2 min, 30 s shut-in, then the left one for 2 min.
         scene(f"two_sequential_30ft_{treat}",

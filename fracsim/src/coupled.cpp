@@ -3,6 +3,7 @@
 // particles with the pore pressures, equilibrate and break bonds, update the apertures.
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
@@ -64,14 +65,18 @@ struct ClusterRt {
   int stage = 0;
   double vfrac_ref = 0;  // fracture volume of its pores at the start of the step
   double taken = 0;      // what it took in the last flow solve (m^3/s)
+  int group = -1;        // the flow group its pores are linked into while it pumps
 };
 struct WellRt {
   const Scene::Well* w = nullptr;
   std::vector<int> particles;   // the wellbore
   std::vector<int> wall_pores;  // pores with a wellbore particle as vertex
   std::vector<ClusterRt> clusters;
-  int stage = -1;  // pumping now (-1: none)
-  int group = -1;
+  int stage = -1;           // pumping now (-1: none)
+  std::vector<int> groups;  // flow groups of the stage pumping now: one, or one per cluster
+  bool in_groups(int g) const {
+    return g >= 0 && std::find(groups.begin(), groups.end(), g) != groups.end();
+  }
   std::size_t series = 0;  // index into RunResult::wellbores
 };
 
@@ -239,10 +244,13 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
       const int st = active_stage(*wr.w, t);
       if (st == wr.stage) continue;
       changed = true;
-      if (wr.group >= 0) {
-        for (int q : fs.group_pores(wr.group)) fs.set_injection(q, 0.0);
-        fs.unlink_group(wr.group);
-        wr.group = -1;
+      if (!wr.groups.empty()) {
+        for (int g : wr.groups) {
+          for (int q : fs.group_pores(g)) fs.set_injection(q, 0.0);
+          fs.unlink_group(g);
+        }
+        wr.groups.clear();
+        for (ClusterRt& c : wr.clusters) c.group = -1;
         const Scene::Stage& old = wr.w->stages[wr.stage];
         if (wr.w->fixed_after_shut_in) {
           // Propped: the particles of the bonds that broke during the stage stay put.
@@ -265,6 +273,34 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
       }
       wr.stage = st;
       if (st < 0) continue;
+      lat->set_viscosity(wr.w->stages[st].viscosity);
+      if (wr.w->equal_split) {
+        // Limited entry's limit: each pumping cluster its own pressure and rate / n.
+        int n = 0;
+        for (const ClusterRt& c : wr.clusters) n += c.stage == st;
+        for (ClusterRt& c : wr.clusters) {
+          if (c.stage != st) continue;
+          std::vector<int> pores;
+          for (int q : c.pores)
+            if (fs.group_of(q) < 0) pores.push_back(q);
+          if (pores.empty())
+            throw common::RunError(fmt::format(
+                "well {} stage {}: a cluster's perforation pores are all taken by another "
+                "cluster (clusters closer than the perforation notch)",
+                wr.w->name, st));
+          c.group = fs.link_pores(pores);
+          wr.groups.push_back(c.group);
+          fs.set_injection(pores.front(), wr.w->stages[st].rate / n);
+        }
+        if (wr.groups.empty())
+          throw common::RunError(
+              fmt::format("well {} stage {}: no perforation pores to pump into", wr.w->name, st));
+        spdlog::info(
+            "t = {:.4g} s: well {} stage {} pumps {:.4g} m3/s, split equally over {} "
+            "clusters",
+            t, wr.w->name, st, wr.w->stages[st].rate, n);
+        continue;
+      }
       std::vector<int> pores;
       std::vector<char> mark(lat->pores(), 0);
       auto add = [&](int q) {
@@ -278,9 +314,11 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
       if (pores.empty())
         throw common::RunError(
             fmt::format("well {} stage {}: no perforation pores to pump into", wr.w->name, st));
-      wr.group = fs.link_pores(pores);
+      const int g = fs.link_pores(pores);
+      wr.groups.push_back(g);
+      for (ClusterRt& c : wr.clusters)
+        if (c.stage == st) c.group = g;
       fs.set_injection(pores.front(), wr.w->stages[st].rate);
-      lat->set_viscosity(wr.w->stages[st].viscosity);
       spdlog::info("t = {:.4g} s: well {} stage {} pumps {:.4g} m3/s into {} pores", t, wr.w->name,
                    st, wr.w->stages[st].rate, pores.size());
     }
@@ -296,7 +334,11 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
     return nx;
   };
   auto well_pressure = [&](const WellRt& wr) {
-    if (wr.group >= 0) return fs.pressure()[fs.group_pores(wr.group).front()];
+    if (!wr.groups.empty()) {  // the highest of its groups (one unless split equally)
+      double p = -std::numeric_limits<double>::infinity();
+      for (int g : wr.groups) p = std::max(p, fs.pressure()[fs.group_pores(g).front()]);
+      return p;
+    }
     return wr.clusters.empty() ? fs.pressure()[wr.wall_pores.front()]
                                : fs.pressure()[wr.clusters.front().pores.front()];
   };
@@ -318,7 +360,8 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
         if (th < 0) continue;
         const Throat& tt = lat->throat(th);
         const int o = tt.a == pq ? tt.b : tt.a;
-        if (wr.group >= 0 && fs.group_of(o) == wr.group) continue;
+        if (wr.in_groups(fs.group_of(o)) && (!wr.w->equal_split || fs.group_of(o) == c.group))
+          continue;
         if (std::find(c.pores.begin(), c.pores.end(), o) != c.pores.end()) continue;
         q += tt.a == pq ? fs.throat_flux(th) : -fs.throat_flux(th);
       }

@@ -19,6 +19,8 @@
 // the same scene gives the same bits on any machine and load.
 #include "fracsim/flow_lattice.hpp"
 
+#include <fmt/format.h>
+
 #include <cholmod.h>
 
 #include <algorithm>
@@ -526,11 +528,41 @@ void FlowSolver::factorize(double dt_inv) {
   // cholmod_updown needs a simplicial LDL' factor.
   if (ok && opt_.max_rank1_updates != 0 && (C.L->is_super || C.L->is_ll))
     cholmod_change_factor(CHOLMOD_REAL, false, false, true, true, C.L, &C.c);
-  if (!ok || C.c.status != CHOLMOD_OK)
-    throw common::RunError(
-        "flow matrix is singular: a pore has no storage and no conductance to a fixed "
-        "pressure (CHOLMOD status " +
-        std::to_string(C.c.status) + ")");
+  if (!ok || C.c.status != CHOLMOD_OK) {
+    // Say where: the unknown at which elimination broke down (L->minor, in the fill-reducing
+    // order), its pores and what the matrix holds there, and any non-finite entry.
+    std::string where;
+    int bad_entries = 0;
+    for (int q = 0; q < Ap[n]; ++q) bad_entries += !std::isfinite(Ax[q]);
+    if (C.L->minor < C.L->n) {
+      const int unknown = static_cast<const int*>(C.L->Perm)[C.L->minor];
+      double gsum = 0, gmax = 0, smin = std::numeric_limits<double>::infinity();
+      int count = 0;
+      double x = 0, y = 0;
+      for (int k : free_pores_)
+        if (free_index_[k] == unknown) {
+          ++count;
+          x = L.pore(k).cx;
+          y = L.pore(k).cy;
+          smin = std::min(smin, L.storage(k));
+          for (int t : L.pore_throats(k))
+            if (t >= 0) {
+              gsum += L.conductance(t);
+              gmax = std::max(gmax, L.conductance(t));
+            }
+        }
+      where = fmt::format(
+          "; elimination broke down at unknown {} of {} ({} pore(s), e.g. at ({:.4g}, {:.4g}) "
+          "m; diagonal {:.3g}, storage/dt {:.3g}, throat conductances sum {:.3g} max {:.3g})",
+          unknown, n, count, x, y, Ax[C.diag_pos[unknown]], dt_inv * smin, gsum, gmax);
+    }
+    throw common::RunError(fmt::format(
+        "flow matrix is not positive definite (CHOLMOD status {}){}{}", C.c.status, where,
+        bad_entries ? fmt::format("; {} matrix entries are not finite", bad_entries)
+                    : std::string("; every entry is finite: a pore with no storage and no "
+                                  "conductance to a fixed pressure, or round-off from a "
+                                  "conductance contrast")));
+  }
   const int* perm = static_cast<const int*>(C.L->Perm);
   C.pinv.assign(n, 0);
   for (int k = 0; k < n; ++k) C.pinv[perm[k]] = k;

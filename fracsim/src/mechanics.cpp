@@ -206,13 +206,22 @@ std::array<double, 4> wall_forces(const Model& m, const Eigen::VectorXd& u) {
   return f;
 }
 
+Dofs6 Model::failure_dofs(int b, const Eigen::VectorXd& u) const {
+  Dofs6 d = bond_dofs(b, u);
+  if (failure_reference.size() == u.size()) {
+    const Dofs6 r = bond_dofs(b, failure_reference);
+    for (int k = 0; k < 6; ++k) d[k] -= r[k];
+  }
+  return d;
+}
+
 std::vector<double> failure_indices(const Model& m, const Eigen::VectorXd& u) {
   std::vector<double> tau(m.bonds(), 0.0);
   const auto& bonds = m.packing().bonds;
   for (int b = 0; b < m.bonds(); ++b) {
     if (m.state[b] != BondState::kIntact) continue;
     const BeamDeformation d =
-        beam_deformation(m.nx(b), m.ny(b), m.section(b).length, m.bond_dofs(b, u));
+        beam_deformation(m.nx(b), m.ny(b), m.section(b).length, m.failure_dofs(b, u));
     tau[b] = failure_index(d, bonds[b].length0, bonds[b].eps_c, bonds[b].phi_c).tau;
   }
   return tau;
@@ -244,7 +253,8 @@ BreakStats equilibrate_and_break(Model& m, MechanicsSolver& solver, Eigen::Vecto
       if (tau[b] <= 1.0) break;
       const Bond& bd = p.bonds[b];
       const Dofs6 ub = m.bond_dofs(b, u);
-      const BeamDeformation d = beam_deformation(m.nx(b), m.ny(b), m.section(b).length, ub);
+      const BeamDeformation d =
+          beam_deformation(m.nx(b), m.ny(b), m.section(b).length, m.failure_dofs(b, u));
       const FailureIndex fi = failure_index(d, bd.length0, bd.eps_c, bd.phi_c);
       Event ev;
       ev.time = time;

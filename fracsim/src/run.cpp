@@ -327,6 +327,7 @@ RunResult simulate(const Scene& scene, const RunOptions& opt) {
         apply_in_situ_stress(m, *solver, u, r.calibration, scene.s_hmin, scene.s_hmax);
     spdlog::info("in-situ stress: S_hmin {:.4g} MPa (x), S_Hmax {:.4g} MPa (y) from the walls",
                  r.in_situ_stress[0] / 1e6, r.in_situ_stress[1] / 1e6);
+    if (scene.failure_from_in_situ) m.failure_reference = u;
   }
   for (const Crack& c : scene.cracks) {
     CrackResult cr;
@@ -445,6 +446,7 @@ RunResult simulate(const Scene& scene, const RunOptions& opt) {
     j["mass_balance_cumulative_relative_error"] = r.cumulative_mass_balance_error;
     j["flow_steps"] = r.flow_steps;
     j["time_step_cuts"] = r.time_step_cuts;
+    j["coupling_passes"] = r.coupling_passes;  // flow solve + mechanics solve pairs
     j["relaxation_fallbacks"] = r.relaxation_fallbacks;
     j["end_time_s"] = r.end_time;
   }

@@ -93,6 +93,14 @@ const common::Schema& scene_schema() {
     s.section("mechanics", "Equilibrium solver and lattice calibration.");
     s.choice("mechanics.solver", {"direct", "relaxation"}, "direct",
              "direct: CHOLMOD factor with rank updates; relaxation: the seed's damped scheme.");
+    s.choice("mechanics.failure_strain", {"total", "induced"}, "total",
+             "What the failure criterion measures. total: strain and rotation from the "
+             "stress-free packing, in-situ compression included (DESIGN 3.3; a bond at a "
+             "crack tip must first undo its in-situ compression, which raises the breakdown "
+             "pressure by about S_hmin / (E' eps_c) of its unconfined value at any "
+             "resolution: docs/verification.md); induced: from the state the in-situ "
+             "stress left, as linear fracture mechanics superposes it (net pressure "
+             "independent of the confinement).");
     s.boolean("mechanics.calibrate_poisson", true,
               "Tune the beam shear ratio toward the Poisson ratio (where reachable).");
     auto& sr =
@@ -199,6 +207,12 @@ const common::Schema& scene_schema() {
     s.choice("wells[].shut_in", {"free", "fixed"}, "free",
              "After a stage ends its fractures stay free (fluid-filled, fluid conserved) or "
              "fixed (propped: their particles held where they are).");
+    s.choice("wells[].rate_split", {"pressure", "equal"}, "pressure",
+             "How a stage's rate reaches its clusters. pressure: all clusters see one "
+             "wellbore pressure and the split comes out of the solve (no perforation "
+             "friction); equal: each pumping cluster takes rate / n, the limit of "
+             "limited-entry perforation friction (cemented wells only; the wellbore pressure "
+             "reported is the highest cluster pressure).");
     s.list("wells[].clusters", "Perforation clusters.");
     s.vector("wells[].clusters[].at", kLength, 2, std::nullopt,
              "Where [x, y]; moved onto the well's line.")
@@ -281,6 +295,7 @@ Scene from_config(const common::Config& c) {
   s.s_hmax = c.quantity("stress.s_hmax");
   s.solver = c.string("mechanics.solver");
   s.calibrate_poisson = c.boolean("mechanics.calibrate_poisson");
+  s.failure_from_in_situ = c.string("mechanics.failure_strain") == "induced";
   s.mech.shear_ratio = c.number("mechanics.shear_ratio");
   s.mech.wall_stiffness_factor = c.number("mechanics.wall_stiffness");
   s.calibration_strain = c.number("mechanics.calibration_strain");
@@ -366,6 +381,11 @@ Scene from_config(const common::Config& c) {
     if (well.perforation_length == 0)
       well.perforation_length = 2 * well.radius + 6 * s.packing.r_max;
     well.fixed_after_shut_in = c.string(pre + "shut_in") == "fixed";
+    well.equal_split = c.string(pre + "rate_split") == "equal";
+    if (well.equal_split && !well.cemented)
+      throw c.error(pre + "rate_split",
+                    "'equal' needs a cemented well (an open hole's wall takes fluid at the "
+                    "wellbore pressure); expected 'pressure' or completion: cemented");
     const double tx = (e[0] - a[0]) / len, ty = (e[1] - a[1]) / len;
     const double well_angle = std::atan2(ty, tx);
     for (std::size_t k = 0; k < c.list_size(pre + "stages"); ++k) {

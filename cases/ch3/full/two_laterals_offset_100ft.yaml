@@ -19,6 +19,7 @@ wells:
     to: [190 ft, 40 ft]
     completion: cemented
     shut_in: free
+    rate_split: pressure
     clusters:
       - {at: [50 ft, 40 ft], stage: 0}
     stages:
@@ -28,6 +29,7 @@ wells:
     to: [190 ft, 160 ft]
     completion: cemented
     shut_in: free
+    rate_split: pressure
     clusters:
       - {at: [150 ft, 160 ft], stage: 0}
     stages:

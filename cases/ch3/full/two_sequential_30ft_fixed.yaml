@@ -19,6 +19,7 @@ wells:
     to: [190 ft, 20 ft]
     completion: cemented
     shut_in: fixed
+    rate_split: pressure
     clusters:
       - {at: [115 ft, 20 ft], stage: 0}
       - {at: [85 ft, 20 ft], stage: 1}

@@ -19,6 +19,7 @@ wells:
     to: [190 ft, 20 ft]
     completion: cemented
     shut_in: free
+    rate_split: equal
     clusters:
       - {at: [80 ft, 20 ft], stage: 0}
       - {at: [120 ft, 20 ft], stage: 0}

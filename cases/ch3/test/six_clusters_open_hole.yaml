@@ -19,6 +19,7 @@ wells:
     to: [190 ft, 100 ft]
     completion: open_hole
     shut_in: free
+    rate_split: pressure
     clusters:
       - {at: [25 ft, 100 ft], stage: 0}
       - {at: [55 ft, 100 ft], stage: 0}

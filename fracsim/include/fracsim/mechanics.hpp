@@ -77,6 +77,11 @@ class Model {
   // bond is broken, so an intact rock does no contact search (DESIGN 3.7).
   bool contacts_enabled = false;
   std::vector<Tether> tethers;  // set before the first solve
+  // Displacement the failure criterion measures from (mechanics.failure_strain: induced:
+  // the in-situ state); empty: from the stress-free packing.
+  Eigen::VectorXd failure_reference;
+  // The bond's six dofs as the failure criterion sees them (u - failure_reference).
+  Dofs6 failure_dofs(int b, const Eigen::VectorXd& u) const;
 
   // The container the walls sit on (default: the packing's bounding box). Recomputes the
   // wall contact candidates.

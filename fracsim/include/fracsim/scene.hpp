@@ -28,6 +28,7 @@ struct Scene {
     return youngs_modulus / (1.0 - poisson_ratio * poisson_ratio);
   }
   bool calibrate_poisson = true;
+  bool failure_from_in_situ = false;  // mechanics.failure_strain: induced
   double calibration_strain = 1e-4;
   MechParams mech;
   double s_hmin = 0, s_hmax = 0;  // compressive positive; S_hmin along x, S_Hmax along y
@@ -62,6 +63,9 @@ struct Scene {
     double radius = 0;                      // particles within this distance are the wellbore
     double perforation_length = 0;          // total notch length through the well (m)
     bool fixed_after_shut_in = false;       // shut-in: fractures held (propped) or free
+    // How a stage's rate reaches its clusters: false: one wellbore pressure, the split
+    // comes out of the solve; true: each cluster takes rate / n (limited entry's limit).
+    bool equal_split = false;
     std::vector<Cluster> clusters;
     std::vector<Stage> stages;
   };

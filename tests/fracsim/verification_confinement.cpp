@@ -1,0 +1,67 @@
+// Confinement and the failure criterion (mechanics.failure_strain). Linear fracture
+// mechanics superposes the in-situ stress: a crack pressurised against a confining stress S
+// starts to grow when (p - S) sqrt(pi a) = K_Ic, so the net initiation pressure p - S does
+// not depend on S. The lattice's criterion on the total strain (DESIGN 3.3) makes the tip
+// bond first undo its in-situ compression, which raises the net pressure by about
+// S / (E' eps_c) times its unconfined value; measuring the strain from the in-situ state
+// (`induced`) restores the superposition. Scene: a 2 m crack at the centre of a 10 m block
+// (~2 500 discs, walls), pressure ramped to 30 MPa in 300 steps, isotropic S = 0 or 10 MPa.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <string>
+
+#include "fracsim/run.hpp"
+
+using namespace fracsim;
+
+namespace {
+constexpr double kMaxPressure = 30e6;
+constexpr int kSteps = 300;
+
+// Crack pressure at the first break (Pa).
+double initiation_pressure(double s, const std::string& failure_strain) {
+  const std::string text =
+      "seed: 3\n"
+      "domain: {width: 10 m, height: 10 m}\n"
+      "particles: {r_min: 0.08 m, r_max: 0.12 m}\n"
+      "rock: {youngs_modulus: 40 GPa, poisson_ratio: 0.2,\n"
+      "       critical_strain: {mean: 3.0e-4, sd: 0}, critical_rotation: {mean: 0.005 rad, sd: 0 "
+      "rad}}\n"
+      "mechanics: {calibrate_poisson: false, max_breaks_per_step: 1, failure_strain: " +
+      failure_strain + "}\n" + "stress: {s_hmin: " + std::to_string(s / 1e6) +
+      " MPa, s_hmax: " + std::to_string(s / 1e6) +
+      " MPa}\n"
+      "cracks:\n"
+      "  - {center: [5 m, 5 m], length: 2 m, angle: 0 deg, pressure: " +
+      std::to_string(kMaxPressure / 1e6) + " MPa}\n" + "load: {steps: " + std::to_string(kSteps) +
+      "}\n"
+      "output: {snapshot_every: 0}\n";
+  Scene sc = parse_scene(text, "confinement");
+  RunOptions o;
+  o.cache_dir = "-";
+  o.quiet = true;
+  const RunResult r = simulate(sc, o);
+  EXPECT_FALSE(r.events.empty()) << "no break up to " << kMaxPressure / 1e6 << " MPa";
+  if (r.events.empty()) return kMaxPressure;
+  return r.events.front().time * kMaxPressure;  // time = load fraction in a dry run
+}
+}  // namespace
+
+TEST(Confinement, InducedStrainKeepsTheNetInitiationPressure) {
+  const double s = 10e6;
+  const double p0 = initiation_pressure(0, "induced");
+  const double pi = initiation_pressure(s, "induced");
+  const double pt = initiation_pressure(s, "total");
+  const double ratio_induced = (pi - s) / p0, ratio_total = (pt - s) / p0;
+  std::printf(
+      "unconfined p_init %.4g MPa; S = 10 MPa: induced p - S = %.4g MPa (ratio %.3f), total "
+      "p - S = %.4g MPa (ratio %.3f; S / (E' eps_c) = %.2f)\n",
+      p0 / 1e6, (pi - s) / 1e6, ratio_induced, (pt - s) / 1e6, ratio_total, s / (41.67e9 * 3e-4));
+  // Superposition: within 10% (two ramp steps of 0.1 MPa and the lattice's contact
+  // stiffness at the closed faces, which carry S until p exceeds it).
+  EXPECT_NEAR(ratio_induced, 1.0, 0.10);
+  // The total-strain criterion's confinement penalty is what `induced` removes: at least
+  // half the estimate S / (E' eps_c) = 0.8 shows up.
+  EXPECT_GT(ratio_total, 1.4);
+}
