@@ -100,7 +100,9 @@ const common::Schema& scene_schema() {
              "pressure by about S_hmin / (E' eps_c) of its unconfined value at any "
              "resolution: docs/verification.md); induced: from the state the in-situ "
              "stress left, as linear fracture mechanics superposes it (net pressure "
-             "independent of the confinement).");
+             "independent of the confinement; but a bond can then fail while still in "
+             "compression where a fracture relieves the confinement: measured on the "
+             "chapter 3 scenes as a cloud of breaks around the fractures).");
     s.boolean("mechanics.calibrate_poisson", true,
               "Tune the beam shear ratio toward the Poisson ratio (where reachable).");
     auto& sr =
