@@ -159,6 +159,41 @@ TEST(EnkfVerification, SvdEqualsExactWhenNothingTruncated) {
   }
 }
 
+// ES-MDA's situation (SPE9: 612 correlated data, 12 members): many data from few
+// parameters, so S has a few large singular values and a tail of moderate ones. Dropping
+// the tail (energy 0.99) must leave the update close to the exact one: each dropped
+// direction contributes with weight s / (1 + s^2) in both. (Before 2026-12-13 the svd solve
+// kept the full S^T in front of the truncated inverse, weight s for a dropped direction,
+// and moved the SPE9 parameters by tens where the exact gain moved them by < 0.3.)
+TEST(EnkfVerification, TruncatedSvdStaysCloseToExactWithManyCorrelatedData) {
+  assim::Rng rng({15});
+  const int P = 5, nd = 600, N = 12;
+  const MatrixXd G = rng.normal_matrix(nd, P) * 1000.0;  // data = G m + model noise
+  MatrixXd X(P + nd, N);
+  X.topRows(P) = 0.5 * rng.normal_matrix(P, N);
+  X.bottomRows(nd) = G * X.topRows(P) + 27.0 * rng.normal_matrix(nd, N);  // tail s ~ 10
+  const VectorXd r = VectorXd::Constant(nd, 100.0);                       // sd 10
+  const VectorXd m_true = VectorXd::Zero(P);
+  // plus a part no parameter explains (SPE9: the nonlinear response), 30 per datum
+  const VectorXd bias = 30.0 * rng.normal_matrix(nd, 1).col(0);
+  const MatrixXd D = assim::perturb_observations(G * m_true + bias, r, N, 4.0, rng);
+  MatrixXd Xe = X, Xs = X;
+  assim::AnalysisOptions ex, sv;
+  ex.solve = "exact";
+  ex.alpha = sv.alpha = 4.0;
+  sv.solve = "svd";
+  sv.svd_energy = 0.99;
+  assim::enkf_analysis(Xe, D, r, ex);
+  const auto rep = assim::enkf_analysis(Xs, D, r, sv);
+  const VectorXd de = Xe.topRows(P).rowwise().mean() - X.topRows(P).rowwise().mean();
+  const VectorXd ds = Xs.topRows(P).rowwise().mean() - X.topRows(P).rowwise().mean();
+  std::printf("rank %d of %d; exact mean update %.4g, truncated %.4g, difference %.3g\n", rep.rank,
+              N - 1, de.norm(), ds.norm(), (ds - de).norm());
+  EXPECT_LT(rep.rank, N - 1);  // something was truncated
+  // Measured: difference 3.3e-4 of an update of 0.392 (0.08 %); the old formula: 0.029 (7 %).
+  EXPECT_LT((ds - de).norm(), 0.01 * de.norm());
+}
+
 TEST(EnkfVerification, RejectsBadInput) {
   MatrixXd X = MatrixXd::Ones(5, 1);
   EXPECT_THROW(assim::enkf_analysis(X, MatrixXd::Ones(2, 1), VectorXd::Ones(2)),
