@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numeric>
 
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
@@ -369,6 +370,54 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
     return q;
   };
 
+  // Pieces of rock broken loose: particles whose intact bonds no longer connect them to a
+  // piece that is held (a tether, a wall contact candidate or the largest piece). Nothing
+  // but the weak anchor springs would resist the fluid's push on them, so a pressure
+  // difference across a loose grain would send it metres away (measured: a 21 000-disc
+  // six-cluster run reached a throat conductance of 4e38 and a singular flow matrix). A
+  // loose grain is carried by the fluid and carries no load: it takes no fluid force.
+  // Recomputed when bonds have broken since the last call.
+  std::vector<char> loose_cache(m.particles(), 0);
+  std::size_t loose_events = static_cast<std::size_t>(-1);
+  long loose_count_logged = 0;
+  auto loose_particles = [&]() -> const std::vector<char>& {
+    if (loose_events == r.events.size()) return loose_cache;
+    loose_events = r.events.size();
+    const int n = m.particles();
+    std::vector<int> parent(n);
+    std::iota(parent.begin(), parent.end(), 0);
+    auto find = [&](int a) {
+      while (parent[a] != a) a = parent[a] = parent[parent[a]];
+      return a;
+    };
+    for (int b = 0; b < m.bonds(); ++b)
+      if (m.state[b] == BondState::kIntact) {
+        const int a = find(pk.bonds[b].i), c = find(pk.bonds[b].j);
+        if (a != c) parent[a] = c;
+      }
+    std::vector<int> size(n, 0);
+    std::vector<char> held(n, 0);
+    for (int i = 0; i < n; ++i) ++size[find(i)];
+    for (const Tether& t : m.tethers) held[find(t.dof / 3)] = 1;
+    for (int w = 0; w < 4; ++w)
+      for (int i : m.wall_candidates(w)) held[find(i)] = 1;
+    int largest = 0;
+    for (int i = 0; i < n; ++i)
+      if (size[i] > size[largest]) largest = i;
+    held[largest] = 1;
+    long count = 0;
+    for (int i = 0; i < n; ++i) {
+      loose_cache[i] = !held[find(i)];
+      count += loose_cache[i];
+    }
+    if (count > loose_count_logged) {
+      spdlog::info("{} particle(s) broken loose: they take no fluid force", count);
+      loose_count_logged = count;
+    }
+    r.loose_particles = count;
+    return loose_cache;
+  };
+
   update_apertures(m, u, *lat, throat_bond);
   fs.set_pressure(std::vector<double>(lat->pores(), 0.0));
 
@@ -404,7 +453,9 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
     auto apply_fluid_forces = [&](const std::vector<double>& pr) {
       const std::vector<double> ff = lat->fluid_forces(pr);
       m.f_ext = f_mech;
+      const std::vector<char>& loose = loose_particles();
       for (int i = 0; i < m.particles(); ++i) {
+        if (loose[i]) continue;
         m.f_ext[3 * i] += ff[2 * i] / scene.thickness;
         m.f_ext[3 * i + 1] += ff[2 * i + 1] / scene.thickness;
       }

@@ -447,6 +447,7 @@ RunResult simulate(const Scene& scene, const RunOptions& opt) {
     j["flow_steps"] = r.flow_steps;
     j["time_step_cuts"] = r.time_step_cuts;
     j["coupling_passes"] = r.coupling_passes;  // flow solve + mechanics solve pairs
+    j["loose_particles"] = r.loose_particles;  // no fluid force: no intact path to held rock
     j["relaxation_fallbacks"] = r.relaxation_fallbacks;
     j["end_time_s"] = r.end_time;
   }

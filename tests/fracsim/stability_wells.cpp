@@ -192,6 +192,9 @@ TEST(Wells, ParticleWithoutBondsStaysSound) {
       ++isolated;
   std::printf("particles without bonds inside the box: %d\n", isolated);
   ASSERT_GE(isolated, 1);
+  // They are pieces broken loose: no fluid force on them (else only the weak anchor
+  // springs would hold them against the fluid's push).
+  EXPECT_GE(r.loose_particles, isolated);
   expect_sound(r, "bondless particle");
 }
 
