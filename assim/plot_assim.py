@@ -4,6 +4,8 @@
 ln_k_<hyp>.png   log-permeability (ln k / mD): truth, prior mean, posterior means at cycles
 fans_<hyp>.png   ensemble of each measured quantity (predicted during the updates, then the
                  forecast) against the observations (and the truth when synthetic)
+                 (ES-MDA, root attribute method = esmda: the members and mean predicted at the
+                 last assimilation and the prior mean over every cycle)
 cells_<hyp>.png  posterior mean +- sd of ln k against cycle at chosen cells
 """
 import argparse
@@ -35,6 +37,8 @@ def main():
     obs = f["observations/data"][:]
     synthetic = "truth" in f
     K = len(f["cycles"])
+    method = f.attrs.get("method", "enkf")
+    esmda = (method.decode() if isinstance(method, bytes) else method) == "esmda"
     cyc = [int(c) for c in a.cycles.split(",")] if a.cycles else sorted({0, min(4, K - 1), K // 2, K - 1})
     for h in f["hypotheses"]:
         g = f["hypotheses"][h]
@@ -61,11 +65,22 @@ def main():
         fig, axs = plt.subplots(2, (nd + 1) // 2, figsize=(4 * ((nd + 1) // 2), 6), squeeze=False)
         for w in range(nd):
             ax = axs.flat[w]
-            tc = np.array([f[f"cycles/{k}/time"][0] for k in range(K)]) / DAY
-            if first:
-                pred = np.array([f[f"cycles/{k}/predicted"][:, w] for k in range(K)])
-                ax.plot(tc, pred, color="0.7", lw=0.5)
-            ax.plot(tc, g["predicted_mean"][:, w], color="tab:green", lw=1.5, label="ensemble mean")
+            if esmda:  # records are assimilations, each with every cycle's data
+                Kc = g["predicted_mean"].shape[1] // nd
+                tc = t_obs[:Kc]
+                if first:
+                    ax.plot(tc, f[f"cycles/{K - 1}/predicted"][:, w::nd].T, color="0.7", lw=0.5)
+                ax.plot(tc, g["predicted_mean"][0, w::nd], color="tab:olive", lw=1,
+                        label="prior ensemble mean")
+                ax.plot(tc, g["predicted_mean"][K - 1, w::nd], color="tab:green", lw=1.5,
+                        label="last assimilation, mean")
+            else:
+                tc = np.array([f[f"cycles/{k}/time"][0] for k in range(K)]) / DAY
+                if first:
+                    pred = np.array([f[f"cycles/{k}/predicted"][:, w] for k in range(K)])
+                    ax.plot(tc, pred, color="0.7", lw=0.5)
+                ax.plot(tc, g["predicted_mean"][:, w], color="tab:green", lw=1.5,
+                        label="ensemble mean")
             if "forecast" in g:
                 fc = g["forecast"][:]
                 F = fc.shape[1] // nd

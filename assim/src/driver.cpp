@@ -536,6 +536,8 @@ class Driver {
     w.attribute("/", "scene", c_.text);
     w.attribute("/", "version", common::version());
     w.attribute("/", "seed", static_cast<std::int64_t>(c_.seed));
+    w.attribute("/", "method", c_.method);  // esmda: /cycles/<i> are assimilations
+    w.attribute("/", "forward", c_.forward);
     w.write("/observations/time", obs_.time);
     w.write("/observations/data", flat_rows(obs_.data), nd);
     w.write("/observations/sd", flat(sd));
