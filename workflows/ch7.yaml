@@ -2,7 +2,7 @@
 # single-phase 20 x 20 case of cases/ch7 (seed section 7.4.1; docs/assim.md "Chapter 7
 # case"), with assim's figures (ln k before and after, ensemble fans, cells).
 #   build/workflows/workflow run workflows/ch7.yaml --only reduced   # seconds: 40 members
-#   build/workflows/workflow run workflows/ch7.yaml                  # all three (~10 min)
+#   build/workflows/workflow run workflows/ch7.yaml                  # all three (~3 min)
 # Outputs under out/ch7-workflow/: reduced/, accurate/, hypotheses/, each with assim.h5,
 # summary.json (hypotheses ranked) and figures/. The full-size cases run their members
 # inline here (`queue.kind: inline`: the same numbers as the shipped local queue, without a
