@@ -1,0 +1,117 @@
+// [integration, slow] OPM case checkpoint and resume: cases/spe9/reduced.yaml (8 members
+// on OPM Flow, 2 assimilations) killed (SIGKILL) during the second assimilation, then
+// `assim resume`: every assim.h5 dataset and the summary (apart from `seconds`) identical
+// to an uninterrupted run (flow is deterministic with one thread per member).
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+#include "common/h5.hpp"
+#include "common/process.hpp"
+#include "support/process.hpp"
+
+namespace fs = std::filesystem;
+using fracpipe::test::run_process;
+using fracpipe::test::slurp;
+
+namespace {
+const std::string kExe = std::string(FRACPIPE_BINARY_DIR) + "/assim/assim";
+
+void expect_same_h5(const std::string& a, const std::string& b) {
+  common::H5Reader ra(a), rb(b);
+  std::vector<std::string> stack{"/"};
+  int compared = 0;
+  while (!stack.empty()) {
+    const std::string g = stack.back();
+    stack.pop_back();
+    for (const auto& name : ra.list(g)) {
+      const std::string p = (g == "/" ? "" : g) + "/" + name;
+      ASSERT_TRUE(rb.exists(p)) << p;
+      std::vector<double> va;
+      try {
+        va = ra.read_double(p);
+      } catch (const std::exception&) {
+        stack.push_back(p);
+        try {
+          EXPECT_EQ(ra.read_int(p), rb.read_int(p)) << p;
+          stack.pop_back();
+        } catch (const std::exception&) {
+        }
+        continue;
+      }
+      const auto vb = rb.read_double(p);
+      ASSERT_EQ(va.size(), vb.size()) << p;
+      for (std::size_t i = 0; i < va.size(); ++i)
+        if (!(std::isnan(va[i]) && std::isnan(vb[i])))
+          ASSERT_EQ(va[i], vb[i]) << p << "[" << i << "]";
+      ++compared;
+    }
+  }
+  EXPECT_GT(compared, 8);
+}
+
+bool have_flow() {
+  const std::string log = (fs::temp_directory_path() / "assim-which-flow.log").string();
+  try {
+    return common::run_program({"flow", "--help"}, log) == 0;
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+
+}  // namespace
+
+TEST(AssimOpmResume, KillDuringAnAssimilationAndResumeGivesTheSameResult) {
+  if (!have_flow()) GTEST_SKIP() << "OPM Flow (flow) not installed";
+  const fs::path d = fs::temp_directory_path() / "assim_integration_spe9_resume";
+  fs::remove_all(d);
+  fs::create_directories(d);
+  const std::string c = std::string(FRACPIPE_SOURCE_DIR) + "/cases/spe9/reduced.yaml";
+  ASSERT_EQ(run_process({kExe, "run", c, "--out", (d / "ref").string(), "--quiet"}, d / "ref.out",
+                        d / "ref.out"),
+            0)
+      << slurp(d / "ref.out");
+  pid_t pid = 0;
+  std::vector<std::string> argv{kExe, "run", c, "--out", (d / "cut").string(), "--quiet"};
+  std::vector<char*> args;
+  for (auto& s : argv) args.push_back(s.data());
+  args.push_back(nullptr);
+  ASSERT_EQ(posix_spawn(&pid, args[0], nullptr, nullptr, args.data(), environ), 0);
+  const auto t0 = std::chrono::steady_clock::now();
+  while (!fs::exists(d / "cut/checkpoint/iterations/0.h5")) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    ASSERT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(600));
+  }
+  std::this_thread::sleep_for(std::chrono::seconds(3));  // members of the second are running
+  kill(pid, SIGKILL);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFSIGNALED(status));
+  ASSERT_FALSE(fs::exists(d / "cut/checkpoint/iterations/1.h5"));
+  ASSERT_FALSE(fs::exists(d / "cut/summary.json"));
+  // SIGKILL of the driver leaves its running flow members alive (docs/assim-queue.md); let
+  // them end before resuming into the same member folders.
+  std::this_thread::sleep_for(std::chrono::seconds(20));
+  ASSERT_EQ(run_process({kExe, "resume", (d / "cut").string(), "--quiet"}, d / "resume.out",
+                        d / "resume.out"),
+            0)
+      << slurp(d / "resume.out");
+  expect_same_h5((d / "ref/assim.h5").string(), (d / "cut/assim.h5").string());
+  auto a = nlohmann::json::parse(slurp(d / "ref/summary.json"));
+  auto b = nlohmann::json::parse(slurp(d / "cut/summary.json"));
+  EXPECT_EQ(a["forward"], "opm");
+  a.erase("seconds");
+  b.erase("seconds");
+  EXPECT_EQ(a, b);
+  fs::remove_all(d);
+}
