@@ -7,6 +7,8 @@ fans_<hyp>.png   ensemble of each measured quantity (predicted during the update
                  (ES-MDA, root attribute method = esmda: the members and mean predicted at the
                  last assimilation and the prior mean over every cycle)
 cells_<hyp>.png  posterior mean +- sd of ln k against cycle at chosen cells
+fans_opm.png, multipliers_opm.png   for an OPM case (forward: opm): the first summary keys
+                 and the ln multipliers (prior, final members, truth)
 """
 import argparse
 import os
@@ -21,6 +23,55 @@ import numpy as np  # noqa: E402
 DAY = 86400.0
 
 
+def plot_opm(f, out):
+    """OPM cases (root attribute forward = opm): data fans and the ln multipliers."""
+    keys = f["observations"].attrs["keys"]
+    keys = (keys.decode() if isinstance(keys, bytes) else keys).split(",")
+    nk = len(keys)
+    obs = f["observations/data"][:]
+    T = obs.shape[0]
+    I = len(f["cycles"])
+    last = f[f"cycles/{I - 1}/predicted"][:]  # members x (K * nk)
+    K = last.shape[1] // nk
+    step = np.arange(1, T + 1)
+    show = list(range(min(nk, 8)))  # the first keys (the case lists the injector first)
+    fig, axs = plt.subplots(2, (len(show) + 1) // 2, figsize=(4 * ((len(show) + 1) // 2), 6),
+                            squeeze=False)
+    for ax, k in zip(axs.flat, show):
+        ax.plot(step[:K], f["cycles/0/predicted"][:, k::nk].T, color="0.85", lw=0.5)
+        ax.plot(step[:K], last[:, k::nk].T, color="0.5", lw=0.5)
+        ax.plot(step, obs[:, k], ".", color="tab:red", ms=3, label="observed")
+        ax.plot(step, f["truth/data"][:, k], color="tab:red", lw=0.8, label="truth")
+        ax.plot(step, f["rerun_prior"][:, k], color="tab:olive", lw=1, label="re-run, prior mean")
+        ax.plot(step, f["rerun_posterior"][:, k], color="tab:blue", lw=1.2,
+                label="re-run, posterior mean")
+        if T > K:
+            ax.axvline(K + 0.5, ls="--", color="k", lw=0.8)
+        ax.set_title(keys[k], fontsize=9)
+        ax.set_xlabel("report step")
+    axs.flat[0].legend(fontsize=7)
+    fig.suptitle("data (deck units): first (light) and last (grey) assimilation's members")
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "fans_opm.png"), dpi=110)
+    plt.close(fig)
+    prior = f["cycles/0/prior"][:]
+    post = f[f"cycles/{I - 1}/posterior"][:]
+    P = prior.shape[1]
+    fig, ax = plt.subplots(figsize=(1.2 * P + 3, 3.5))
+    x = np.arange(1, P + 1)
+    ax.plot(x - 0.1, prior.T, "o", color="0.7", ms=3)
+    ax.plot(x + 0.1, post.T, "o", color="tab:green", ms=3)
+    ax.plot(x, f["truth/ln_multipliers"][:], "_", color="tab:red", ms=25, mew=2, label="truth")
+    ax.set_xticks(x)
+    ax.set_xlabel("layer group")
+    ax.set_ylabel("ln(permeability multiplier)")
+    ax.set_title("prior (grey) and final ES-MDA (green) members")
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "multipliers_opm.png"), dpi=110)
+    plt.close(fig)
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("h5")
@@ -30,6 +81,10 @@ def main():
     a = ap.parse_args()
     os.makedirs(a.out, exist_ok=True)
     f = h5py.File(a.h5, "r")
+    fwd = f.attrs.get("forward", "builtin")
+    if (fwd.decode() if isinstance(fwd, bytes) else fwd) == "opm":
+        plot_opm(f, a.out)
+        return
     nx = ny = int(np.sqrt(f["prior_mean"].shape[0]))
     wells = f["observations"].attrs["wells"]
     wells = (wells.decode() if isinstance(wells, bytes) else wells).split(",")

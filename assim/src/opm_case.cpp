@@ -613,6 +613,8 @@ class OpmDriver {
     w.attribute("/", "scene", c_.text);
     w.attribute("/", "version", common::version());
     w.attribute("/", "seed", static_cast<std::int64_t>(c_.seed));
+    w.attribute("/", "forward", "opm");
+    w.attribute("/", "method", "esmda");
     std::vector<std::string> keys;
     for (const auto& d : c_.data) keys.push_back(d.key);
     w.write("/observations/data", flat_rows(obs), nk);
