@@ -371,12 +371,34 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
   };
 
   // Pieces of rock broken loose: particles whose intact bonds no longer connect them to a
-  // piece that is held (a tether, a wall contact candidate or the largest piece). Nothing
+  // piece that is held (a tether or the largest piece; not a wall: walls only push, and a
+  // loose disc at the top wall was pushed 7e4 m out of a 21 000-disc run). Nothing
   // but the weak anchor springs would resist the fluid's push on them, so a pressure
   // difference across a loose grain would send it metres away (measured: a 21 000-disc
   // six-cluster run reached a throat conductance of 4e38 and a singular flow matrix). A
   // loose grain is carried by the fluid and carries no load: it takes no fluid force.
   // Recomputed when bonds have broken since the last call.
+  // A displacement larger than half the domain is no equilibrium of rock: say which
+  // particle, where, how many intact bonds it keeps and whether it counts as loose.
+  const double u_limit = 0.5 * std::min(scene.packing.box.width, scene.packing.box.height);
+  auto check_displacements = [&](double time, const char* after) {
+    int worst = -1;
+    double umax = 0;
+    for (int i = 0; i < m.particles(); ++i) {
+      const double d = std::hypot(u[3 * i], u[3 * i + 1]);
+      if (!(d <= umax)) umax = d, worst = i;
+    }
+    if (worst < 0 || umax <= u_limit) return;
+    int intact = 0;
+    for (int b = 0; b < m.bonds(); ++b)
+      if (m.state[b] == BondState::kIntact && (pk.bonds[b].i == worst || pk.bonds[b].j == worst))
+        ++intact;
+    throw common::RunError(fmt::format(
+        "t = {:.6g} s: after the {} solve particle {} (at ({:.4g}, {:.4g}) m) moved {:.3g} m, "
+        "more than half the domain; it keeps {} intact bond(s); the mechanics lost its "
+        "equilibrium",
+        time, after, worst, pk.x[worst], pk.y[worst], umax, intact));
+  };
   std::vector<char> loose_cache(m.particles(), 0);
   std::size_t loose_events = static_cast<std::size_t>(-1);
   long loose_count_logged = 0;
@@ -399,8 +421,6 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
     std::vector<char> held(n, 0);
     for (int i = 0; i < n; ++i) ++size[find(i)];
     for (const Tether& t : m.tethers) held[find(t.dof / 3)] = 1;
-    for (int w = 0; w < 4; ++w)
-      for (int i : m.wall_candidates(w)) held[find(i)] = 1;
     int largest = 0;
     for (int i = 0; i < n; ++i)
       if (size[i] > size[largest]) largest = i;
@@ -509,6 +529,7 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
         auto sc = timer.scope("mechanics");
         apply_fluid_forces(p_mech);
         const SolveStats st = solver.solve(m, u);
+        check_displacements(t + dt, "coupling");
         if (!st.converged) {
           if (dt <= min_dt)
             throw common::RunError(fmt::format(
@@ -534,7 +555,9 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
         auto sc = timer.scope("breaking");
         BreakOptions bo = scene.breaking;
         bo.max_breaks = std::min<long>(bo.max_breaks, scene.max_breaks_per_time_step + 1);
+        bo.after_breaks = [&] { apply_fluid_forces(p_mech); };  // a piece may be loose now
         bs = equilibrate_and_break(m, solver, u, t + dt, bo, r.events);
+        check_displacements(t + dt, "breaking");
       }
       if (static_cast<long>(r.events.size() - events_start) > scene.max_breaks_per_time_step &&
           dt > min_dt) {

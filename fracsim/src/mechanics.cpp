@@ -273,6 +273,7 @@ BreakStats equilibrate_and_break(Model& m, MechanicsSolver& solver, Eigen::Vecto
       m.contacts_enabled = true;
       ++st.breaks;
     }
+    if (o.after_breaks) o.after_breaks();
   }
   return st;
 }

@@ -4,6 +4,7 @@
 // updates/downdates) and `relaxation` (the seed's damped pseudo-dynamics, the reference).
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -162,6 +163,9 @@ struct Event {
 struct BreakOptions {
   int bonds_per_solve = 1;    // the seed's one bond at a time
   long max_breaks = 1000000;  // per call, a guard against runaway failure
+  // Called after each batch of breaks, before the next solve: loads that depend on the
+  // bond states (fluid forces, which pieces are loose) are refreshed here.
+  std::function<void()> after_breaks;
 };
 struct BreakStats {
   long breaks = 0, solves = 0;
