@@ -377,7 +377,8 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
   // difference across a loose grain would send it metres away (measured: a 21 000-disc
   // six-cluster run reached a throat conductance of 4e38 and a singular flow matrix). A
   // loose grain is carried by the fluid and carries no load: it takes no fluid force.
-  // Recomputed when bonds have broken since the last call.
+  // Recomputed at every call (one pass over the bonds; a cache keyed by the number of
+  // breaks went stale when a rejected step was redone with other breaks).
   // A displacement larger than half the domain is no equilibrium of rock: say which
   // particle, where, how many intact bonds it keeps and whether it counts as loose.
   const double u_limit = 0.5 * std::min(scene.packing.box.width, scene.packing.box.height);
@@ -400,11 +401,8 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
         time, after, worst, pk.x[worst], pk.y[worst], umax, intact));
   };
   std::vector<char> loose_cache(m.particles(), 0);
-  std::size_t loose_events = static_cast<std::size_t>(-1);
   long loose_count_logged = 0;
   auto loose_particles = [&]() -> const std::vector<char>& {
-    if (loose_events == r.events.size()) return loose_cache;
-    loose_events = r.events.size();
     const int n = m.particles();
     std::vector<int> parent(n);
     std::iota(parent.begin(), parent.end(), 0);
