@@ -46,6 +46,14 @@ foreach(stage flow mapper assim workflows)
   endif()
 endforeach()
 
+# What the quickstart pipeline runs (setup.sh builds only this; the README's test command
+# builds the rest): the four executables and the OpenFOAM solver.
+add_custom_target(pipeline)
+add_dependencies(pipeline fracsim mapper assim workflow)
+if(TARGET fracpipeDarcyFoam)
+  add_dependencies(pipeline fracpipeDarcyFoam)
+endif()
+
 option(FRACPIPE_TESTS "Build the tests" ON)
 if(FRACPIPE_TESTS)
   enable_testing()

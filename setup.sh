@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Installs every Debian 12 package the project needs (DESIGN.md section 8) and builds it
-# into build/. Idempotent: when everything is installed and built it only checks.
+# Installs every Debian 12 package the project needs (DESIGN.md section 8) and builds the
+# pipeline's executables into build/ (target `pipeline`; the README's test command builds the
+# tests and benchmarks). Idempotent: when everything is installed and built it only checks.
 set -euo pipefail
 cd "$(dirname "$0")"
 
@@ -31,5 +32,5 @@ fi
 BUILD_DIR="${BUILD_DIR:-build}"
 flow/openfoam/fetch_headers.sh
 cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
-cmake --build "$BUILD_DIR" -j"$(nproc)"
-echo "setup: built into $BUILD_DIR/ (fracsim: $BUILD_DIR/fracsim/fracsim)"
+cmake --build "$BUILD_DIR" -j"$(nproc)" --target pipeline
+echo "setup: built the pipeline into $BUILD_DIR/ (fracsim: $BUILD_DIR/fracsim/fracsim); the test command builds the tests"

@@ -9,7 +9,7 @@ if(TARGET workflows_integration_workflow)
 endif()
 
 # README.md followed literally in a fresh clone: `./setup.sh && build/workflows/workflow run
-# ...` (setup.sh builds everything from scratch there), then its figures. Measured: PASS in
+# ...` (setup.sh builds the pipeline from scratch there), then its figures. Measured: PASS in
 # 24 min 45 s (145 build steps and the quickstart; 2 cores, load average ~7, niced). A script test with the slow label (left out by `ctest -LE slow`); exit 77 is
 # a skip (a Debian package of setup.sh missing: the test never installs packages).
 add_test(NAME workflows_readme_fresh_clone_slow
