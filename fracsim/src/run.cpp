@@ -327,7 +327,10 @@ RunResult simulate(const Scene& scene, const RunOptions& opt) {
         apply_in_situ_stress(m, *solver, u, r.calibration, scene.s_hmin, scene.s_hmax);
     spdlog::info("in-situ stress: S_hmin {:.4g} MPa (x), S_Hmax {:.4g} MPa (y) from the walls",
                  r.in_situ_stress[0] / 1e6, r.in_situ_stress[1] / 1e6);
-    if (scene.failure_from_in_situ) m.failure_reference = u;
+    if (scene.failure_from_in_situ) {
+      m.failure_reference = u;
+      r.effects.push_back("failure_strain_induced");
+    }
   }
   for (const Crack& c : scene.cracks) {
     CrackResult cr;
@@ -355,6 +358,11 @@ RunResult simulate(const Scene& scene, const RunOptions& opt) {
     r.effects.push_back("flow");
     if (!scene.injections.empty()) r.effects.push_back("injection");
     if (!scene.wells.empty()) r.effects.push_back("wells");
+    for (const Scene::Well& w : scene.wells)
+      if (w.equal_split) {
+        r.effects.push_back("equal_rate_split");
+        break;
+      }
     // Pressurised cracks keep their full pressure; the injection drives the run.
     m.f_ext.setZero();
     for (const CrackResult& cr : r.cracks)

@@ -198,6 +198,24 @@ TEST(Wells, ParticleWithoutBondsStaysSound) {
   expect_sound(r, "bondless particle");
 }
 
+// Limited entry's limit (rate_split: equal): each cluster takes half the rate, to round-off,
+// whatever its fracture does; the run owes the same soundness and says so in its effects.
+TEST(Wells, EqualRateSplitGivesEachClusterItsShare) {
+  const RunResult r = run_text(block(kStress, "10 cP", "100 nD", "cemented\n    rate_split: equal",
+                                     kOneStage, "00", "free", "30 s"),
+                               "equal");
+  expect_sound(r, "equal split");
+  const WellboreSeries& w = r.wellbores.back();
+  ASSERT_EQ(w.cluster_rate.size(), 2u);
+  for (std::size_t c = 0; c < 2; ++c) {
+    double v = 0;
+    for (std::size_t k = 0; k < w.time.size(); ++k)
+      v += w.cluster_rate[c][k] * (w.time[k] - (k ? w.time[k - 1] : 0.0));
+    EXPECT_NEAR(v, 0.5 * w.injected, 1e-9 * w.injected) << "cluster " << c;
+  }
+  EXPECT_NE(std::find(r.effects.begin(), r.effects.end(), "equal_rate_split"), r.effects.end());
+}
+
 // Same seed, same result: two runs of the same coupled scene agree bit for bit (the solver
 // chooses between factor updates and refactorisation by counts, not timings).
 TEST(Wells, SameSceneSameBits) {
