@@ -101,12 +101,59 @@ class DirectSolver final : public MechanicsSolver {
     }
     st.residual = relative_residual(m, u);
     // The factor is exact for its active set; a large residual means the active set is
-    // wrong (frozen cycling contacts), which callers must hear about.
+    // wrong (frozen cycling contacts). Then iterate on the true, unilateral residual with
+    // the factor as the (fixed) tangent: u += K_active^-1 r(u). After the freeze the active
+    // set holds every touching pair plus some in tension, so K_active is at least as stiff
+    // as the true tangent and the iteration contracts; contacts that start to touch are
+    // switched on as it goes. It stops when the residual stalls, and callers hear about a
+    // residual still above the limit.
+    if (!(st.residual < kResidualLimit)) refine(m, u, st);
     if (!(st.residual < kResidualLimit)) st.converged = false;
     return st;
   }
 
+  long refinements = 0;  // refinement iterations over the solver's life (diagnostics)
+
  private:
+  void refine(const Model& m, Eigen::VectorXd& u, SolveStats& st) {
+    double best = st.residual, checkpoint = st.residual;
+    for (int it = 1; it <= kRefineMax; ++it) {
+      double load = 0;
+      const Eigen::VectorXd r = residual(m, u, &load);
+      const double rel = load > 0 ? r.norm() / load : r.norm();
+      st.residual = rel;
+      if (!std::isfinite(rel) || rel < kResidualLimit) return;
+      best = std::min(best, rel);
+      // Stalled: less than a halving over the last kRefineWindow iterations.
+      if (it % kRefineWindow == 0) {
+        if (best > 0.5 * checkpoint) return;
+        checkpoint = best;
+      }
+      Eigen::VectorXd du = solve_vector(r);
+      u += du;
+      ++refinements;
+      std::vector<Column> up, down;
+      collect_switches(m, u, up, down, false);
+      st.updates += apply(up, true);
+      st.updates += apply(down, false);
+    }
+    st.residual = relative_residual(m, u);
+  }
+
+  Eigen::VectorXd solve_vector(const Eigen::VectorXd& b) {
+    cholmod_dense* B = cholmod_allocate_dense(n_, 1, n_, CHOLMOD_REAL, &c_);
+    double* bx = static_cast<double*>(B->x);
+    for (int d = 0; d < n_; ++d) bx[d] = b[d];
+    cholmod_dense* X = cholmod_solve(CHOLMOD_A, L_, B, &c_);
+    if (!X) throw common::RunError("CHOLMOD solve failed");
+    const double* xx = static_cast<const double*>(X->x);
+    Eigen::VectorXd x(n_);
+    for (int d = 0; d < n_; ++d) x[d] = xx[d];
+    cholmod_free_dense(&X, &c_);
+    cholmod_free_dense(&B, &c_);
+    return x;
+  }
+
   void initial_active_sets(const Model& m, const Eigen::VectorXd& u) {
     model_ = &m;
     n_ = m.dofs();
@@ -225,6 +272,7 @@ class DirectSolver final : public MechanicsSolver {
 
   static constexpr int kFreezeAfter = 20;
   static constexpr double kResidualLimit = 1e-6;
+  static constexpr int kRefineMax = 200, kRefineWindow = 10;
 
   void collect_switches(const Model& m, const Eigen::VectorXd& u, std::vector<Column>& up,
                         std::vector<Column>& down, bool allow_off) {
