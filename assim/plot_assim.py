@@ -37,20 +37,29 @@ def plot_opm(f, out):
     show = list(range(min(nk, 8)))  # the first keys (the case lists the injector first)
     fig, axs = plt.subplots(2, (len(show) + 1) // 2, figsize=(4 * ((len(show) + 1) // 2), 6),
                             squeeze=False)
+    method = f.attrs.get("method", "esmda")
+    method = method.decode() if isinstance(method, bytes) else method
     for ax, k in zip(axs.flat, show):
-        ax.plot(step[:K], f["cycles/0/predicted"][:, k::nk].T, color="0.85", lw=0.5)
-        ax.plot(step[:K], last[:, k::nk].T, color="0.5", lw=0.5)
+        if method == "enkf":  # each cycle predicted its own report steps, members in grey
+            for i in range(I):
+                p = f[f"cycles/{i}/predicted"][:, k::nk]
+                ax.plot(step[i * K:(i + 1) * K], p.T, color="0.6", lw=0.5)
+        else:
+            ax.plot(step[:K], f["cycles/0/predicted"][:, k::nk].T, color="0.85", lw=0.5)
+            ax.plot(step[:K], last[:, k::nk].T, color="0.5", lw=0.5)
         ax.plot(step, obs[:, k], ".", color="tab:red", ms=3, label="observed")
         ax.plot(step, f["truth/data"][:, k], color="tab:red", lw=0.8, label="truth")
         ax.plot(step, f["rerun_prior"][:, k], color="tab:olive", lw=1, label="re-run, prior mean")
         ax.plot(step, f["rerun_posterior"][:, k], color="tab:blue", lw=1.2,
                 label="re-run, posterior mean")
-        if T > K:
-            ax.axvline(K + 0.5, ls="--", color="k", lw=0.8)
+        nas = K * (I if method == "enkf" else 1)  # assimilated report steps
+        if T > nas:
+            ax.axvline(nas + 0.5, ls="--", color="k", lw=0.8)
         ax.set_title(keys[k], fontsize=9)
         ax.set_xlabel("report step")
     axs.flat[0].legend(fontsize=7)
-    fig.suptitle("data (deck units): first (light) and last (grey) assimilation's members")
+    fig.suptitle("data (deck units): each EnKF cycle's forecast members (grey)" if method == "enkf"
+                 else "data (deck units): first (light) and last (grey) assimilation's members")
     fig.tight_layout()
     fig.savefig(os.path.join(out, "fans_opm.png"), dpi=110)
     plt.close(fig)
@@ -65,7 +74,7 @@ def plot_opm(f, out):
     ax.set_xticks(x)
     ax.set_xlabel("layer group")
     ax.set_ylabel("ln(permeability multiplier)")
-    ax.set_title("prior (grey) and final ES-MDA (green) members")
+    ax.set_title(f"prior (grey) and final {'EnKF' if method == 'enkf' else 'ES-MDA'} (green) members")
     ax.legend(fontsize=8)
     fig.tight_layout()
     fig.savefig(os.path.join(out, "multipliers_opm.png"), dpi=110)

@@ -1,6 +1,7 @@
 #include "assim/opm_case.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -102,7 +103,14 @@ const common::Schema& opm_schema() {
                         "The run stops when fewer than this fraction of members remain.");
     mf.min = 0;
     mf.max = 1;
-    s.section("update", "ES-MDA.");
+    s.section("update", "ES-MDA from time zero, or a sequential EnKF with restarts.");
+    s.choice("update.method", {"esmda", "enkf"}, "esmda",
+             "esmda: every member re-run from time zero per assimilation; enkf: cycles of "
+             "update.cycle_steps report steps, members restarting from their updated "
+             "pressure and saturations.");
+    s.integer("update.cycle_steps", 1,
+              "enkf: report steps per cycle (schedule.report_steps a multiple of it).")
+        .min = 1;
     s.integer("update.esmda_iterations", 4, "Assimilations Na (alpha_i = Na).").min = 1;
     s.string("update.esmda_alphas", "", "Inflation factors 'a1,a2,...' (sum 1/alpha = 1).");
     s.choice("update.solve", {"auto", "exact", "svd"}, "auto", "As for the ch7 keys.");
@@ -249,6 +257,12 @@ OpmCase load_opm_case_text(const std::string& text, const std::string& name,
   }
   k.analysis.solve = c.string("update.solve");
   k.analysis.svd_energy = c.number("update.svd_energy");
+  k.method = c.string("update.method");
+  k.cycle_steps = static_cast<int>(c.integer("update.cycle_steps"));
+  if (k.sequential() && k.report_steps % k.cycle_steps != 0)
+    throw c.error("update.cycle_steps",
+                  fmt::format("schedule.report_steps ({}) must be a multiple of it ({})",
+                              k.report_steps, k.cycle_steps));
   const std::string qk = c.string("queue.kind");
   k.inline_runs = qk == "inline";
   k.queue.kind = k.inline_runs ? "local" : qk;
@@ -286,6 +300,108 @@ void write_member_deck(const OpmCase& c, const Eigen::VectorXd& m, int steps,
   flow::opm::write_edited_deck(c.deck, out_deck, edit);
 }
 
+namespace {
+bool deck_keyword(const std::string& line, std::string& name) {
+  if (line.empty() || !(line[0] >= 'A' && line[0] <= 'Z')) return false;
+  std::string t = line.substr(0, line.find("--"));
+  const auto e = t.find_last_not_of(" \t\r");
+  t = e == std::string::npos ? "" : t.substr(0, e + 1);
+  if (t.empty() || t.size() > 8) return false;
+  for (char ch : t)
+    if (!(std::isupper(static_cast<unsigned char>(ch)) ||
+          std::isdigit(static_cast<unsigned char>(ch)) || ch == '_'))
+      return false;
+  name = t;
+  return true;
+}
+bool is_section_name(const std::string& n) {
+  return n == "RUNSPEC" || n == "GRID" || n == "EDIT" || n == "PROPS" || n == "REGIONS" ||
+         n == "SOLUTION" || n == "SUMMARY" || n == "SCHEDULE";
+}
+// Unified restart output at every report step: UNIFOUT in RUNSPEC, RPTRST 'BASIC=2' first
+// in SCHEDULE, the deck's own RPTRST records in SCHEDULE dropped.
+void request_restart_output(const std::string& path) {
+  std::istringstream in(common::read_file(path));
+  std::vector<std::string> lines;
+  for (std::string l; std::getline(in, l);) lines.push_back(l);
+  bool unifout = false;
+  std::string section;
+  for (const auto& l : lines) {
+    std::string n;
+    if (!deck_keyword(l, n)) continue;
+    if (is_section_name(n)) section = n;
+    if (section == "RUNSPEC" && n == "UNIFOUT") unifout = true;
+  }
+  std::string out;
+  section.clear();
+  bool skipping = false;
+  for (const auto& l : lines) {
+    std::string n;
+    const bool kw = deck_keyword(l, n);
+    if (skipping) {  // until the record's '/'
+      if (l.substr(0, l.find("--")).find('/') != std::string::npos) skipping = false;
+      continue;
+    }
+    if (kw && is_section_name(n)) section = n;
+    if (kw && section == "SCHEDULE" && n == "RPTRST") {
+      skipping = true;
+      continue;
+    }
+    out += l + "\n";
+    if (kw && n == "RUNSPEC" && !unifout) out += "UNIFOUT\n";
+    if (kw && n == "SCHEDULE") out += "RPTRST\n 'BASIC=2' /\n";
+  }
+  common::write_file_atomic(path, out);
+}
+}  // namespace
+
+void write_member_deck(const OpmCase& c, const Eigen::VectorXd& m, int start, int steps,
+                       const flow::opm::CellState* state, const std::string& out_deck) {
+  if (start < 0 || steps < 1) throw common::RunError("member: bad report step range");
+  if (start > 0 && !state) throw common::RunError("member: a restart needs a state");
+  const std::string edited = start > 0 ? out_deck + ".full" : out_deck;
+  write_member_deck(c, m, start + steps, edited);
+  request_restart_output(edited);
+  if (start == 0) return;
+  flow::opm::CellState s = *state;
+  s.report_step = start;
+  s.time_days = 0;  // the state may come from a restarted run (its TIME counts from there)
+  flow::opm::write_restart_deck(edited, out_deck, s);
+  fs::remove(edited);
+}
+
+OpmRun opm_forward_from(const OpmCase& c, const Eigen::VectorXd& m, int start, int steps,
+                        const flow::opm::CellState* state, const std::string& dir) {
+  fs::create_directories(dir);
+  const std::string deck = (fs::path(dir) / "MEMBER.DATA").string();
+  write_member_deck(c, m, start, steps, state, deck);
+  const std::string out = (fs::path(dir) / "out").string();
+  if (fs::exists(out)) fs::remove_all(out);
+  const auto run = flow::opm::run_flow(deck, out, c.flow_args, c.flow_exe);
+  OpmRun r;
+  r.seconds = run.seconds;
+  const flow::opm::Summary s(run.summary);
+  const auto time = s.get_report("TIME");
+  std::vector<std::size_t> rows;  // report steps after the run's time 0
+  for (std::size_t i = 0; i < time.size(); ++i)
+    if (time[i] > 0) rows.push_back(i);
+  if (static_cast<int>(rows.size()) < steps)
+    throw common::RunError(fmt::format("{}: {} report steps in the summary, {} expected (log {})",
+                                       run.summary, rows.size(), steps, run.log));
+  r.data.resize(steps, c.keys());
+  for (int k = 0; k < c.keys(); ++k) {
+    const auto v = s.get_report(c.data[k].key);
+    for (int i = 0; i < steps; ++i) r.data(i, k) = v.at(rows[i]);
+  }
+  if (!r.data.allFinite()) throw common::RunError(run.summary + ": non-finite summary values");
+  r.state = flow::opm::read_restart_state(run.summary, steps);
+  r.state.report_step = start + steps;
+  for (const auto* v : {&r.state.pressure, &r.state.swat, &r.state.sgas, &r.state.rs})
+    for (double x : *v)
+      if (!std::isfinite(x)) throw common::RunError(run.summary + ": non-finite restart state");
+  return r;
+}
+
 Eigen::MatrixXd opm_forward(const OpmCase& c, const Eigen::VectorXd& m, int steps,
                             const std::string& dir) {
   fs::create_directories(dir);
@@ -311,11 +427,41 @@ Eigen::MatrixXd opm_forward(const OpmCase& c, const Eigen::VectorXd& m, int step
   return d;
 }
 
+namespace {
+const char* const kStateArrays[] = {"PRESSURE", "SWAT", "SGAS", "RS"};
+std::vector<double>* state_array(flow::opm::CellState& s, int a) {
+  switch (a) {
+    case 0:
+      return &s.pressure;
+    case 1:
+      return &s.swat;
+    case 2:
+      return &s.sgas;
+    default:
+      return &s.rs;
+  }
+}
+void write_state(common::H5Writer& w, flow::opm::CellState s) {
+  for (int a = 0; a < 4; ++a)
+    if (!state_array(s, a)->empty())
+      w.write(std::string("/state/") + kStateArrays[a], *state_array(s, a));
+}
+flow::opm::CellState read_state(common::H5Reader& r) {
+  flow::opm::CellState s;
+  for (int a = 0; a < 4; ++a)
+    if (r.exists(std::string("/state/") + kStateArrays[a]))
+      *state_array(s, a) = r.read_double(std::string("/state/") + kStateArrays[a]);
+  return s;
+}
+}  // namespace
+
 int opm_member_main(const std::string& dir) {
   try {
     std::string case_path, case_dir;
     Vec m;
-    int steps = 0;
+    int steps = 0, start = 0;
+    bool sequential = false;
+    flow::opm::CellState state;
     {
       common::H5Reader r(dir + "/input.h5");
       const auto v = r.read_double("/ln_multipliers");
@@ -323,13 +469,27 @@ int opm_member_main(const std::string& dir) {
       case_path = r.read_string_attribute("/", "case");
       case_dir = r.read_string_attribute("/", "case_dir");
       steps = static_cast<int>(r.read_int_attribute("/", "steps"));
+      if (r.exists("/start")) {  // a sequential EnKF member
+        sequential = true;
+        start = static_cast<int>(r.read_int("/start").at(0));
+        if (start > 0) state = read_state(r);
+      }
     }
     const OpmCase c = load_opm_case_text(common::read_file(case_path), case_path, case_dir);
-    const Mat d = opm_forward(c, m, steps, dir);
+    Mat d;
+    flow::opm::CellState end;
+    if (sequential) {
+      OpmRun run = opm_forward_from(c, m, start, steps, start > 0 ? &state : nullptr, dir);
+      d = run.data;
+      end = std::move(run.state);
+    } else {
+      d = opm_forward(c, m, steps, dir);
+    }
     const std::string path = dir + "/output.h5";
     {
       common::H5Writer w(path + ".tmp");
       w.write("/data", flat_rows(d), static_cast<std::size_t>(d.cols()));
+      if (sequential) write_state(w, end);
       w.close();
     }
     fs::rename(path + ".tmp", path);
@@ -398,6 +558,13 @@ class OpmDriver {
     m_ = unflat(r.read_double("/ln_multipliers"), c_.parameters(), c_.members);
     alive_.clear();
     for (auto a : r.read_int("/alive")) alive_.push_back(static_cast<int>(a));
+    if (r.exists("/state")) {
+      cells_ = static_cast<int>(r.read_int_attribute("/", "cells"));
+      arrays_.clear();
+      for (auto a : r.read_int("/state_arrays")) arrays_.push_back(static_cast<int>(a));
+      S_ = unflat(r.read_double("/state"), static_cast<Eigen::Index>(arrays_.size()) * cells_,
+                  c_.members);
+    }
     const auto j = nlohmann::json::parse(common::read_file(ck_ + "/failed.json"));
     for (const auto& f : j)
       failures_.push_back(
@@ -406,8 +573,11 @@ class OpmDriver {
 
   nlohmann::json run() {
     const auto t0 = std::chrono::steady_clock::now();
-    for (int i = next_; i < static_cast<int>(c_.alphas.size()); ++i) {
-      iteration(i);
+    for (int i = next_; i < c_.analyses(); ++i) {
+      if (c_.sequential())
+        cycle(i);
+      else
+        iteration(i);
       next_ = i + 1;
       save_state();
     }
@@ -425,8 +595,22 @@ class OpmDriver {
     return fs::absolute(fmt::format("{}/members/{}", dir_, j)).string();
   }
 
-  // Runs the alive members from time zero; failed ones are marked dead.
-  std::vector<Mat> forward(int steps, int iteration, const std::string& stage) {
+  // Member j's updated state (enkf), unpacked from S_.
+  flow::opm::CellState member_state(int j) const {
+    flow::opm::CellState st;
+    for (std::size_t a = 0; a < arrays_.size(); ++a) {
+      const Vec v = S_.col(j).segment(static_cast<Eigen::Index>(a) * cells_, cells_);
+      state_array(st, arrays_[a])->assign(v.data(), v.data() + v.size());
+    }
+    return st;
+  }
+
+  // Runs the alive members, from time zero (start < 0: ES-MDA, or start 0) or from their
+  // updated states at report step `start` (enkf); failed ones are marked dead. With
+  // `states`, the members' states at the end of the run.
+  std::vector<Mat> forward(int steps, int iteration, const std::string& stage, int start = -1,
+                           std::vector<flow::opm::CellState>* states = nullptr) {
+    if (states) states->assign(c_.members, {});
     std::vector<int> ids;
     for (int j = 0; j < c_.members; ++j)
       if (alive_[j]) ids.push_back(j);
@@ -436,7 +620,15 @@ class OpmDriver {
       for (std::size_t i = 0; i < ids.size(); ++i) {
         outcomes[i].name = fmt::format("member-{}", ids[i]);
         try {
-          out[ids[i]] = opm_forward(c_, m_.col(ids[i]), steps, member_dir(ids[i]));
+          if (start >= 0) {
+            const auto st = start > 0 ? member_state(ids[i]) : flow::opm::CellState{};
+            OpmRun r = opm_forward_from(c_, m_.col(ids[i]), start, steps, start > 0 ? &st : nullptr,
+                                        member_dir(ids[i]));
+            out[ids[i]] = r.data;
+            if (states) (*states)[ids[i]] = std::move(r.state);
+          } else {
+            out[ids[i]] = opm_forward(c_, m_.col(ids[i]), steps, member_dir(ids[i]));
+          }
           outcomes[i].ok = true;
         } catch (const std::exception& e) {
           outcomes[i].exit_code = 1;
@@ -455,6 +647,10 @@ class OpmDriver {
           w.attribute("/", "case", case_yaml);
           w.attribute("/", "case_dir", fs::absolute(c_.dir).string());  // relative paths
           w.attribute("/", "steps", static_cast<std::int64_t>(steps));
+          if (start >= 0) {
+            w.write("/start", std::vector<std::int64_t>{start});
+            if (start > 0) write_state(w, member_state(j));
+          }
           w.close();
         }
         fs::rename(md + "/input.h5.tmp", md + "/input.h5");
@@ -474,6 +670,7 @@ class OpmDriver {
         try {
           common::H5Reader r(member_dir(ids[i]) + "/output.h5");
           out[ids[i]] = unflat_rows(r.read_double("/data"), steps, c_.keys());
+          if (states) (*states)[ids[i]] = read_state(r);
         } catch (const std::exception& e) {
           outcomes[i].ok = false;
           outcomes[i].message = e.what();
@@ -559,12 +756,139 @@ class OpmDriver {
         i + 1, c_.alphas.size(), alpha, Na, misfit, rep.solve, rep.rank);
   }
 
+  // Sequential EnKF cycle i: report steps i L + 1 .. (i + 1) L, members from their updated
+  // states (the first cycle from the deck's equilibration); [m; s; d] updated with the
+  // cycle's data, alpha = 1.
+  void cycle(int i) {
+    const int P = c_.parameters(), L = c_.cycle_steps, k0 = i * L, nk = c_.keys(), W = L * nk;
+    std::vector<flow::opm::CellState> ends;
+    const auto outs = forward(L, i, fmt::format("enkf-{}", i + 1), k0, &ends);
+    const Mat obs = observed(k0 + L).bottomRows(L);
+    Vec d_obs(W), r(W);
+    const Vec s = sd();
+    for (int k = 0; k < L; ++k) {
+      d_obs.segment(k * nk, nk) = obs.row(k).transpose();
+      r.segment(k * nk, nk) = s.array().square();
+    }
+    Rng pe({static_cast<std::uint64_t>(c_.seed), static_cast<std::uint64_t>(Stream::kPerturbation),
+            static_cast<std::uint64_t>(i)});
+    const Mat D_all = perturb_observations(d_obs, r, c_.members, 1.0, pe);
+    std::vector<int> cols;
+    for (int j = 0; j < c_.members; ++j)
+      if (alive_[j]) cols.push_back(j);
+    const int Na = static_cast<int>(cols.size());
+    if (S_.size() == 0) {  // the layout: the arrays the first member's restart file holds
+      arrays_.clear();
+      auto& first = ends[cols[0]];
+      cells_ = static_cast<int>(first.pressure.size());
+      for (int a = 0; a < 4; ++a)
+        if (!state_array(first, a)->empty()) arrays_.push_back(a);
+      S_ = Mat::Zero(static_cast<Eigen::Index>(arrays_.size()) * cells_, c_.members);
+    }
+    const Eigen::Index ns = S_.rows();
+    Mat X(P + ns + W, Na), D(W, Na);
+    for (int a = 0; a < Na; ++a) {
+      const int j = cols[a];
+      X.col(a).head(P) = m_.col(j);
+      for (std::size_t q = 0; q < arrays_.size(); ++q) {
+        const auto& v = *state_array(ends[j], arrays_[q]);
+        if (static_cast<int>(v.size()) != cells_)
+          throw common::RunError(
+              fmt::format("member {}: restart array {} has {} values, {} expected", j,
+                          kStateArrays[arrays_[q]], v.size(), cells_));
+        X.col(a).segment(P + static_cast<Eigen::Index>(q) * cells_, cells_) =
+            Eigen::Map<const Vec>(v.data(), cells_);
+      }
+      for (int k = 0; k < L; ++k)
+        X.col(a).segment(P + ns + k * nk, nk) = outs[j].row(k).transpose();
+      D.col(a) = D_all.col(j);
+    }
+    const Mat Xf = X;
+    const AnalysisReport rep = enkf_analysis(X, D, r, c_.analysis);
+    // Keep the updated state physical: inactive cells (pressure 0 in every member) stay 0;
+    // saturations in [0, 1] with SWAT + SGAS <= 1; RS >= 0; pressure >= 1 (deck units).
+    std::vector<char> active(static_cast<std::size_t>(cells_), 0);
+    for (int a = 0; a < Na; ++a)
+      for (int cell = 0; cell < cells_; ++cell)
+        if (Xf(P + cell, a) != 0) active[static_cast<std::size_t>(cell)] = 1;
+    long clipped = 0;
+    const auto row = [&](int array, int cell) -> Eigen::Index {
+      for (std::size_t q = 0; q < arrays_.size(); ++q)
+        if (arrays_[q] == array) return P + static_cast<Eigen::Index>(q) * cells_ + cell;
+      return -1;
+    };
+    for (int a = 0; a < Na; ++a)
+      for (int cell = 0; cell < cells_; ++cell) {
+        if (!active[static_cast<std::size_t>(cell)]) continue;
+        const auto clip = [&](Eigen::Index rw, double lo, double hi) {
+          if (rw < 0) return;
+          const double v = std::clamp(X(rw, a), lo, hi);
+          if (v != X(rw, a)) ++clipped;
+          X(rw, a) = v;
+        };
+        clip(row(0, cell), 1.0, INFINITY);
+        clip(row(1, cell), 0.0, 1.0);
+        clip(row(2, cell), 0.0, 1.0);
+        clip(row(3, cell), 0.0, INFINITY);
+        const Eigen::Index rw = row(1, cell), rg = row(2, cell);
+        if (rw >= 0 && rg >= 0 && X(rw, a) + X(rg, a) > 1) {
+          const double t = X(rw, a) + X(rg, a);
+          X(rw, a) /= t;
+          X(rg, a) /= t;
+          ++clipped;
+        }
+      }
+    Mat prior = Mat::Constant(P, c_.members, NAN), post = prior;
+    Mat pred = Mat::Constant(W, c_.members, NAN);
+    for (int a = 0; a < Na; ++a) {
+      prior.col(cols[a]) = Xf.col(a).head(P);
+      post.col(cols[a]) = X.col(a).head(P);
+      pred.col(cols[a]) = Xf.col(a).tail(W);
+      m_.col(cols[a]) = X.col(a).head(P);
+      S_.col(cols[a]) = X.col(a).segment(P, ns);
+    }
+    const Vec pm = Xf.bottomRows(W).rowwise().mean();
+    const double misfit = std::sqrt(((pm - d_obs).array().square() / r.array()).mean());
+    const Vec pf = Xf.middleRows(P, cells_).rowwise().mean();
+    const Vec pa = X.middleRows(P, cells_).rowwise().mean();
+    double dp = 0;
+    for (int cell = 0; cell < cells_; ++cell) dp = std::max(dp, std::abs(pa(cell) - pf(cell)));
+    common::H5Writer w(ck_ + fmt::format("/iterations/{}.h5.tmp", i));
+    w.attribute("/", "alpha", 1.0);
+    w.attribute("/", "misfit_sd", misfit);
+    w.attribute("/", "solve", rep.solve);
+    w.attribute("/", "rank", static_cast<std::int64_t>(rep.rank));
+    w.attribute("/", "first_report_step", static_cast<std::int64_t>(k0 + 1));
+    w.attribute("/", "clipped", static_cast<std::int64_t>(clipped));
+    w.attribute("/", "max_mean_pressure_change", dp);
+    w.write("/observed", flat(d_obs));
+    w.write("/prior", flat(prior), P);
+    w.write("/posterior", flat(post), P);
+    w.write("/predicted", flat(pred), W);
+    w.write("/pressure_mean_forecast", flat(pf));
+    w.write("/pressure_mean_analysis", flat(pa));
+    w.close();
+    fs::rename(ck_ + fmt::format("/iterations/{}.h5.tmp", i),
+               ck_ + fmt::format("/iterations/{}.h5", i));
+    spdlog::info(
+        "EnKF cycle {}/{} (report steps {}-{}): {} members, predicted mean misfit {:.3g} sd, "
+        "{} rank {}, state of {} x {} cells updated (mean pressure moved up to {:.3g}, {} "
+        "values clipped)",
+        i + 1, c_.analyses(), k0 + 1, k0 + L, Na, misfit, rep.solve, rep.rank, arrays_.size(),
+        cells_, dp, clipped);
+  }
+
   void save_state() {
     {
       common::H5Writer w(ck_ + "/state.h5.tmp");
       w.attribute("/", "next_iteration", static_cast<std::int64_t>(next_));
       w.write("/ln_multipliers", flat(m_), c_.parameters());
       w.write("/alive", std::vector<std::int32_t>(alive_.begin(), alive_.end()));
+      if (S_.size() > 0) {  // enkf: every member's updated state, arrays_ x cells_ rows
+        w.attribute("/", "cells", static_cast<std::int64_t>(cells_));
+        w.write("/state_arrays", std::vector<std::int32_t>(arrays_.begin(), arrays_.end()));
+        w.write("/state", flat(S_), S_.rows());
+      }
       w.close();
     }
     nlohmann::json f = nlohmann::json::array();
@@ -581,7 +905,8 @@ class OpmDriver {
 
   nlohmann::json finish(double seconds) {
     const int P = c_.parameters(), K = c_.report_steps, T = K + c_.forecast_steps, nk = c_.keys();
-    const int I = static_cast<int>(c_.alphas.size());
+    const int I = c_.analyses();
+    const int Wi = (c_.sequential() ? c_.cycle_steps : K) * nk;  // data per analysis
     common::H5Reader tr(ck_ + "/truth.h5");
     const Vec truth = unflat(tr.read_double("/ln_multipliers"), P, 1).col(0);
     const Mat clean = unflat_rows(tr.read_double("/data"), T, nk);
@@ -614,7 +939,7 @@ class OpmDriver {
     w.attribute("/", "version", common::version());
     w.attribute("/", "seed", static_cast<std::int64_t>(c_.seed));
     w.attribute("/", "forward", "opm");
-    w.attribute("/", "method", "esmda");
+    w.attribute("/", "method", c_.method);
     std::vector<std::string> keys;
     for (const auto& d : c_.data) keys.push_back(d.key);
     w.write("/observations/data", flat_rows(obs), nk);
@@ -631,20 +956,32 @@ class OpmDriver {
       common::H5Reader cr(ck_ + fmt::format("/iterations/{}.h5", i));
       const std::string g = fmt::format("/cycles/{}", i);
       for (const char* d : {"/prior", "/posterior"}) w.write(g + d, cr.read_double(d), P);
-      w.write(g + "/predicted", cr.read_double("/predicted"), K * nk);
+      w.write(g + "/predicted", cr.read_double("/predicted"), Wi);
       w.write(g + "/observed", cr.read_double("/observed"));
-      iters.push_back({{"alpha", cr.read_double_attribute("/", "alpha")},
-                       {"predicted_misfit_sd", cr.read_double_attribute("/", "misfit_sd")}});
+      nlohmann::json it = {{"alpha", cr.read_double_attribute("/", "alpha")},
+                           {"predicted_misfit_sd", cr.read_double_attribute("/", "misfit_sd")}};
+      if (c_.sequential()) {
+        const auto first = cr.read_int_attribute("/", "first_report_step");
+        it["report_steps"] = {first, first + c_.cycle_steps - 1};
+        it["clipped_state_values"] = cr.read_int_attribute("/", "clipped");
+        it["max_mean_pressure_change"] = cr.read_double_attribute("/", "max_mean_pressure_change");
+        w.write(g + "/pressure_mean_forecast", cr.read_double("/pressure_mean_forecast"));
+        w.write(g + "/pressure_mean_analysis", cr.read_double("/pressure_mean_analysis"));
+      }
+      iters.push_back(it);
     }
     w.close();
     nlohmann::json s_json = common::summary_header(c_.seed, c_.text);
     s_json["forward"] = "opm";
-    s_json["method"] = "esmda";
+    s_json["method"] = c_.method;
     s_json["deck"] = c_.deck;
     s_json["members"] = c_.members;
     s_json["cycles"] = K;
     s_json["forecast_cycles"] = c_.forecast_steps;
-    s_json["esmda_alphas"] = c_.alphas;
+    if (c_.sequential())
+      s_json["cycle_steps"] = c_.cycle_steps;
+    else
+      s_json["esmda_alphas"] = c_.alphas;
     s_json["iterations"] = iters;
     s_json["queue"] = c_.inline_runs ? "inline" : c_.queue.kind;
     nlohmann::json failed = nlohmann::json::array();
@@ -686,6 +1023,9 @@ class OpmDriver {
   OpmCase c_;
   std::string dir_, exe_, ck_;
   Mat m_;
+  Mat S_;                    // enkf: updated states, arrays_ (kStateArrays indices) x cells_
+  std::vector<int> arrays_;  // which of PRESSURE, SWAT, SGAS, RS the state holds
+  int cells_ = 0;
   std::vector<int> alive_;
   std::vector<Failure> failures_;
   int next_ = 0;

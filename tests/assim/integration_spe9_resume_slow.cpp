@@ -1,7 +1,9 @@
 // [integration, slow] OPM case checkpoint and resume: cases/spe9/reduced.yaml (8 members
 // on OPM Flow, 2 assimilations) killed (SIGKILL) during the second assimilation, then
 // `assim resume`: every assim.h5 dataset and the summary (apart from `seconds`) identical
-// to an uninterrupted run (flow is deterministic with one thread per member).
+// to an uninterrupted run (flow is deterministic with one thread per member). The same for
+// cases/spe9/enkf.yaml (sequential EnKF, killed during the second cycle, whose members
+// restart from the updated states the checkpoint holds).
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <spawn.h>
@@ -69,14 +71,11 @@ bool have_flow() {
   }
 }
 
-}  // namespace
-
-TEST(AssimOpmResume, KillDuringAnAssimilationAndResumeGivesTheSameResult) {
-  if (!have_flow()) GTEST_SKIP() << "OPM Flow (flow) not installed";
-  const fs::path d = fs::temp_directory_path() / "assim_integration_spe9_resume";
+void kill_and_resume(const std::string& case_name, const std::string& method) {
+  const fs::path d = fs::temp_directory_path() / ("assim_integration_spe9_resume_" + method);
   fs::remove_all(d);
   fs::create_directories(d);
-  const std::string c = std::string(FRACPIPE_SOURCE_DIR) + "/cases/spe9/reduced.yaml";
+  const std::string c = std::string(FRACPIPE_SOURCE_DIR) + "/cases/spe9/" + case_name;
   ASSERT_EQ(run_process({kExe, "run", c, "--out", (d / "ref").string(), "--quiet"}, d / "ref.out",
                         d / "ref.out"),
             0)
@@ -110,8 +109,21 @@ TEST(AssimOpmResume, KillDuringAnAssimilationAndResumeGivesTheSameResult) {
   auto a = nlohmann::json::parse(slurp(d / "ref/summary.json"));
   auto b = nlohmann::json::parse(slurp(d / "cut/summary.json"));
   EXPECT_EQ(a["forward"], "opm");
+  EXPECT_EQ(a["method"], method);
   a.erase("seconds");
   b.erase("seconds");
   EXPECT_EQ(a, b);
   fs::remove_all(d);
+}
+
+}  // namespace
+
+TEST(AssimOpmResume, KillDuringAnAssimilationAndResumeGivesTheSameResult) {
+  if (!have_flow()) GTEST_SKIP() << "OPM Flow (flow) not installed";
+  kill_and_resume("reduced.yaml", "esmda");
+}
+
+TEST(AssimOpmResume, SequentialEnkfKilledDuringTheSecondCycleResumesToTheSameResult) {
+  if (!have_flow()) GTEST_SKIP() << "OPM Flow (flow) not installed";
+  kill_and_resume("enkf.yaml", "enkf");
 }

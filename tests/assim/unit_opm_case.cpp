@@ -85,3 +85,55 @@ TEST(OpmCase, MemberDeckCarriesTheMultipliersAndEndsAfterTheReportSteps) {
   EXPECT_NE(d.find("INCLUDE\n '/"), std::string::npos);  // absolute include paths
   fs::remove_all(fs::path(out).parent_path());
 }
+
+TEST(OpmCase, ShippedSequentialSpe9CaseIsValidAndCycleStepsMustDivideTheReportSteps) {
+  const std::string path = kSrc + "/cases/spe9/enkf.yaml";
+  const assim::OpmCase c = assim::load_opm_case(path);
+  EXPECT_TRUE(c.sequential());
+  EXPECT_EQ(c.cycle_steps, 3);
+  EXPECT_EQ(c.analyses(), 2);
+  EXPECT_FALSE(assim::load_opm_case(kSrc + "/cases/spe9/reduced.yaml").sequential());
+  std::string text = common::read_file(path);
+  text.replace(text.find("cycle_steps: 3"), 14, "cycle_steps: 4");
+  try {
+    (void)assim::load_opm_case_text(text, path, kSrc + "/cases/spe9");
+    FAIL() << "expected an InputError";
+  } catch (const common::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("update.cycle_steps"), std::string::npos) << e.what();
+  }
+}
+
+TEST(OpmCase, SequentialMemberDeckRestartsFromTheGivenStateWithRestartOutput) {
+  const assim::OpmCase c = assim::load_opm_case(kSrc + "/cases/spe9/enkf.yaml");
+  const std::string dir = (fs::temp_directory_path() / "assim_unit_opm_restart").string();
+  fs::remove_all(dir);
+  Eigen::VectorXd m = Eigen::VectorXd::Constant(5, 0.25);
+  // the first cycle: from the deck's equilibration, unified restart output every step
+  assim::write_member_deck(c, m, 0, 3, nullptr, dir + "/0/M.DATA");
+  const std::string d0 = common::read_file(dir + "/0/M.DATA");
+  EXPECT_NE(d0.find("\nEQUIL"), std::string::npos);
+  EXPECT_NE(d0.find("\nUNIFOUT"), std::string::npos);
+  EXPECT_NE(d0.find("SCHEDULE\nRPTRST\n 'BASIC=2' /\n"), std::string::npos);
+  EXPECT_EQ(d0.find("'BASIC=4'"), std::string::npos);  // the deck's own RPTRST is replaced
+  EXPECT_NE(d0.find("TSTEP\n 10 10 10 /\nEND"), std::string::npos);
+  // the second: from a state at report step 3 (day 30), 3 more report steps
+  flow::opm::CellState st;
+  st.pressure.assign(9000, 3000.0);
+  st.swat.assign(9000, 0.2);
+  st.sgas.assign(9000, 0.0);
+  st.rs.assign(9000, 1.3);
+  assim::write_member_deck(c, m, 3, 3, &st, dir + "/1/M.DATA");
+  const std::string d1 = common::read_file(dir + "/1/M.DATA");
+  EXPECT_EQ(d1.find("\nEQUIL"), std::string::npos);
+  EXPECT_EQ(d1.find("\nRSVD"), std::string::npos);
+  for (const char* kw : {"\nPRESSURE\n  3000", "\nSWAT\n  0.2", "\nSGAS\n  0", "\nRS\n  1.3",
+                         "\nMULTIPLY", "'BASIC=2'", "START\n 31 'JAN' 2015 /"})
+    EXPECT_NE(d1.find(kw), std::string::npos) << kw;
+  EXPECT_NE(d1.find("TSTEP\n 10 10 10 /\nEND"), std::string::npos);
+  EXPECT_FALSE(fs::exists(dir + "/1/M.DATA.full"));
+  // a restart needs a state; a state of the wrong size is refused
+  EXPECT_THROW(assim::write_member_deck(c, m, 3, 3, nullptr, dir + "/2/M.DATA"), common::RunError);
+  st.pressure.resize(10);
+  EXPECT_THROW(assim::write_member_deck(c, m, 3, 3, &st, dir + "/2/M.DATA"), common::InputError);
+  fs::remove_all(dir);
+}
