@@ -385,18 +385,24 @@ void write_case(const std::string& dir_name, const Case& c, const Options& optio
     bad("linear_solver", "expected GAMG or PCG, got " + options.linear_solver);
   if (!(options.tolerance > 0)) bad("tolerance", "must be > 0");
   if (options.write_interval <= 0) bad("write_interval", "must be > 0");
+  if (options.processors <= 0) bad("processors", "must be > 0");
   const auto wi = well_indices(c);
 
   const fs::path dir(dir_name);
   std::error_code ec;
   for (const char* sub : {"system", "constant", "0", "postProcessing"})
     fs::remove_all(dir / sub, ec);
+  std::vector<fs::path> stale;  // time folders and processorN/ of an earlier case
   for (const auto& e : fs::directory_iterator(dir, ec)) {
     const std::string name = e.path().filename().string();
     char* end = nullptr;
     std::strtod(name.c_str(), &end);
-    if (e.is_directory() && !name.empty() && *end == '\0') fs::remove_all(e.path(), ec);
+    const bool time = !name.empty() && *end == '\0';
+    const bool processor = name.rfind("processor", 0) == 0 && name.size() > 9 &&
+                           std::all_of(name.begin() + 9, name.end(), ::isdigit);
+    if (e.is_directory() && (time || processor)) stale.push_back(e.path());
   }
+  for (const fs::path& p : stale) fs::remove_all(p, ec);
   fs::create_directories(dir / "constant" / "polyMesh");
   fs::create_directories(dir / "system");
   fs::create_directories(dir / "0");
@@ -451,6 +457,38 @@ void write_case(const std::string& dir_name, const Case& c, const Options& optio
                  solver + "\n        tolerance " + num(options.tolerance) +
                  ";\n        relTol 0;\n        maxIter 10000;\n    }\n}\n");
 
+  if (options.processors > 1) {
+    // Slabs of a Cartesian grid (method simple): each prime factor of N, largest first,
+    // splits the direction with the most cells per part. (Debian's openfoam links the
+    // dummy scotchDecomp, so method scotch is not available.)
+    std::array<int, 3> n{1, 1, 1};
+    const std::array<int, 3> cells{g.nx, g.ny, g.nz};
+    std::vector<int> primes;
+    for (int m = options.processors, f = 2; m > 1;)
+      if (m % f == 0)
+        primes.push_back(f), m /= f;
+      else
+        ++f;
+    std::sort(primes.rbegin(), primes.rend());
+    for (int f : primes) {
+      int best = 0;
+      for (int a = 1; a < 3; ++a)
+        if (static_cast<double>(cells[a]) / n[a] > static_cast<double>(cells[best]) / n[best])
+          best = a;
+      n[best] *= f;
+    }
+    for (int a = 0; a < 3; ++a)
+      if (n[a] > cells[a])
+        bad("processors", std::to_string(options.processors) +
+                              " processors do not split the grid into slabs of whole cells");
+    write_text(dir / "system" / "decomposeParDict",
+               header("dictionary", "system", "decomposeParDict") + "numberOfSubdomains " +
+                   std::to_string(options.processors) + ";\nmethod          simple;\n" +
+                   "simpleCoeffs\n{\n    n               (" + std::to_string(n[0]) + " " +
+                   std::to_string(n[1]) + " " + std::to_string(n[2]) +
+                   ");\n    delta           0.001;\n}\n");
+  }
+
   std::vector<double> p0 = c.initial_pressure;
   if (p0.empty()) p0.assign(g.cells(), c.fluid.reference_pressure);
   write_text(dir / "0" / "p", scalar_field_text("p", "0", kPressureDims, p0));
@@ -470,10 +508,13 @@ void extend(const std::string& dir_name, int steps) {
   write_control_dict(dir, dt, std::stod(times.back()) + steps * dt, interval);
 }
 
-RunInfo run_utility(const std::string& dir, const std::vector<std::string>& argv) {
-  if (argv.empty()) throw common::RunError("run_utility: no program");
+namespace {
+
+// Runs argv + {-case, DIR} with its log in DIR/log.APP (the next free name).
+RunInfo run_logged(const std::string& dir, const std::string& app,
+                   const std::vector<std::string>& argv) {
   RunInfo info;
-  info.log = log_name(dir, fs::path(argv[0]).filename().string());
+  info.log = log_name(dir, app);
   std::vector<std::string> args = argv;
   args.push_back("-case");
   args.push_back(dir);
@@ -486,6 +527,22 @@ RunInfo run_utility(const std::string& dir, const std::vector<std::string>& argv
   return info;
 }
 
+}  // namespace
+
+RunInfo run_utility(const std::string& dir, const std::vector<std::string>& argv) {
+  if (argv.empty()) throw common::RunError("run_utility: no program");
+  return run_logged(dir, fs::path(argv[0]).filename().string(), argv);
+}
+
+int case_processors(const std::string& dir) {
+  const fs::path dict = fs::path(dir) / "system" / "decomposeParDict";
+  if (!fs::exists(dict)) return 1;
+  const double n = dict_value(dict, "numberOfSubdomains");
+  if (!(n >= 1 && n == std::floor(n)))
+    throw common::RunError(dict.string() + ": numberOfSubdomains must be a whole number >= 1");
+  return static_cast<int>(n);
+}
+
 RunInfo run(const std::string& dir) {
   const std::string solver = solver_path();
   if (solver.empty() || !fs::exists(solver))
@@ -494,7 +551,16 @@ RunInfo run(const std::string& dir) {
         "): run flow/openfoam/fetch_headers.sh (setup.sh does) and reconfigure, or set "
         "FRACPIPE_DARCYFOAM; case " +
         dir + ", log " + (fs::path(dir) / "log.fracpipeDarcyFoam").string());
-  return run_utility(dir, {solver});
+  const int n = case_processors(dir);
+  if (n == 1) return run_utility(dir, {solver});
+  const auto t0 = std::chrono::steady_clock::now();
+  run_utility(dir, {"decomposePar", "-force", "-latestTime"});
+  RunInfo info = run_logged(dir, "fracpipeDarcyFoam",
+                            {"mpirun", "-np", std::to_string(n), solver, "-parallel"});
+  run_utility(dir, {"reconstructPar", "-newTimes"});
+  info.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  info.processors = n;
+  return info;
 }
 
 void check_mesh(const std::string& dir) {

@@ -38,6 +38,14 @@ struct Options {
   // drifts.
   double tolerance = 1e-10;
   int write_interval = 1;  // write a time folder every N steps (the last one always)
+  // MPI processes of the solver. 1: serial. N > 1: write_case adds
+  // system/decomposeParDict (numberOfSubdomains N, method simple: slabs along
+  // the grid's longest directions) and run() then runs
+  // decomposePar, `mpirun -np N fracpipeDarcyFoam -parallel` and reconstructPar, so the
+  // case folder ends up with the same time folders and postProcessing/ as a serial run
+  // (docs/scale-out.md). mpirun comes from PATH; Open MPI's own environment variables
+  // apply (OMPI_ALLOW_RUN_AS_ROOT, OMPI_MCA_rmaps_base_oversubscribe, ...).
+  int processors = 1;
 };
 
 // Everything a case needs. Constant time step (controlDict deltaT).
@@ -55,7 +63,8 @@ struct Case {
 // constant/transportProperties (mu, ct), constant/wells (rw and skin, so the solver
 // computes Peaceman's index from the K it starts from; or, when a completion has a
 // well_index, WI per completion in m^3 = builtin's index times mu),
-// system/{controlDict,fvSchemes,fvSolution}. Replaces an existing case in DIR. Throws
+// system/{controlDict,fvSchemes,fvSolution} (and system/decomposeParDict when
+// options.processors > 1). Replaces an existing case in DIR, processorN/ folders included. Throws
 // common::InputError on an invalid case (same checks as BuiltinModel), common::RunError on I/O
 // errors.
 void write_case(const std::string& dir, const Case& c, const Options& options = {});
@@ -66,12 +75,21 @@ void extend(const std::string& dir, int steps);
 
 struct RunInfo {
   std::string log;     // captured solver output
-  double seconds = 0;  // wall clock of the solver process
+  double seconds = 0;  // wall clock of the solver process (in parallel: decomposePar,
+                       // mpirun and reconstructPar together)
+  int processors = 1;  // MPI processes the solver ran on
 };
+
+// Processors a case runs on: numberOfSubdomains of DIR/system/decomposeParDict, 1 without.
+int case_processors(const std::string& dir);
 
 // Runs the solver on DIR from its latest time folder. The log goes to
 // DIR/log.fracpipeDarcyFoam (log.fracpipeDarcyFoam.1, .2, ... when a log exists). A
-// missing solver or a non-zero exit throws common::RunError naming the log file.
+// missing solver or a non-zero exit throws common::RunError naming the log file. With
+// case_processors(DIR) = N > 1 it runs in parallel: `decomposePar -force -latestTime`
+// (so an edited latest time folder is what the processors start from), `mpirun -np N
+// fracpipeDarcyFoam -parallel`, `reconstructPar -newTimes` (the time folders the run
+// added), each with its own log.<utility> in DIR.
 RunInfo run(const std::string& dir);
 
 // Runs an OpenFOAM utility (e.g. {"checkMesh"}) on DIR with `-case DIR` appended; the log

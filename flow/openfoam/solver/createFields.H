@@ -14,6 +14,9 @@ volVectorField K
     IOobject("K", runTime.timeName(), mesh, IOobject::MUST_READ, IOobject::AUTO_WRITE),
     mesh
 );
+// In parallel the processor patches of K then hold the neighbouring processor's cell
+// values (the faces' other side, needed for Tf); elsewhere zeroGradient, as read.
+K.correctBoundaryConditions();
 
 Info<< "Reading field porosity\n" << endl;
 volScalarField porosity
@@ -82,9 +85,29 @@ surfaceScalarField Tf
     forAll(Tf.boundaryField(), patchi)
     {
         fvsPatchScalarField& pf = Tf.boundaryFieldRef()[patchi];
-        const labelUList& fc = mesh.boundary()[patchi].faceCells();
+        const fvPatch& patch = mesh.boundary()[patchi];
+        const labelUList& fc = patch.faceCells();
         const vectorField& pSf = mesh.Sf().boundaryField()[patchi];
         const scalarField& pmag = mesh.magSf().boundaryField()[patchi];
+        if (patch.coupled())
+        {
+            // A processor boundary face is an internal face of the undecomposed mesh:
+            // the same harmonic average, with the neighbour's permeability and centre
+            // from the other processor (delta: this cell's centre to the neighbour's).
+            const vectorField& pCf = mesh.Cf().boundaryField()[patchi];
+            const vectorField kNbr(K.boundaryField()[patchi].patchNeighbourField());
+            const vectorField delta(patch.delta());
+            forAll(pf, i)
+            {
+                const vector n = pSf[i]/pmag[i];
+                const scalar dO = mag((pCf[i] - C[fc[i]]) & n);
+                const scalar dN = mag((delta[i] - (pCf[i] - C[fc[i]])) & n);
+                const scalar kO = normalK(k[fc[i]], n);
+                const scalar kN = normalK(kNbr[i], n);
+                pf[i] = (kO > 0 && kN > 0) ? (dO + dN)/(dO/kO + dN/kN)/mu.value() : 0;
+            }
+            continue;
+        }
         forAll(pf, i)
         {
             pf[i] = normalK(k[fc[i]], pSf[i]/pmag[i])/mu.value();

@@ -21,7 +21,15 @@ Description
     m^3/s, injection positive) and postProcessing/balance.csv
     (time,accumulation,injected,relative_error), both with 17 digits. A
     restart (startFrom latestTime) keeps the rows up to the start time and
-    appends. Serial only.
+    appends.
+
+    Runs serial or in parallel (decomposePar, then mpirun -np N
+    fracpipeDarcyFoam -parallel, then reconstructPar): each well completion
+    lives on one processor (wells.H), well rates, flowing pressures and the
+    mass balance are reduced over the processors, the face coefficients on
+    processor boundaries are the same harmonic averages as on internal faces,
+    and the master alone writes postProcessing/ in the case folder (not in
+    processorN/), with the same rows as a serial run.
 
 \*---------------------------------------------------------------------------*/
 
@@ -81,12 +89,18 @@ int main(int argc, char *argv[])
         "Slightly compressible single-phase Darcy flow with Peaceman wells"
         " (fracpipe)."
     );
-    argList::noParallel();
 
     #include "setRootCase.H"
     #include "createTime.H"
     #include "createMesh.H"
     #include "createFields.H"
+
+    // Sums of per-processor contributions (a no-op in a serial run).
+    auto sumAll = [](scalarList& v)
+    {
+        Pstream::listCombineGather(v, plusEqOp<scalar>());
+        Pstream::listCombineScatter(v);
+    };
 
     List<DarcyWell> wells = readWells(mesh, K, mu.value());
     const scalarField& V = mesh.V();
@@ -110,11 +124,18 @@ int main(int argc, char *argv[])
     forAll(wells, wi)
     {
         const DarcyWell& w = wells[wi];
-        Info<< "Well " << w.name << ": " << (w.rateControl ? "rate " : "bhp ")
-            << w.value << ", cells " << w.cells << ", WI/mu " << w.lambda << endl;
-        if (w.rateControl && w.cells.size() == 1)
+        if (w.cells.size())
         {
-            wellSu[w.cells[0]] += w.value/V[w.cells[0]];
+            // Pout: in parallel every processor names its own (local) cells.
+            Pout<< "Well " << w.name << ": " << (w.rateControl ? "rate " : "bhp ")
+                << w.value << ", cells " << w.cells << ", WI/mu " << w.lambda << endl;
+        }
+        if (w.rateControl && w.nCells == 1)
+        {
+            if (w.cells.size())
+            {
+                wellSu[w.cells[0]] += w.value/V[w.cells[0]];
+            }
             continue;
         }
         forAll(w.cells, i)
@@ -146,20 +167,23 @@ int main(int argc, char *argv[])
     PtrList<volScalarField> response(multiRate.size());
     scalar responseDeltaT = -1;
 
-    mkDir(runTime.path()/"postProcessing");
+    // postProcessing/ of the case folder (globalPath: not processorN/ in parallel),
+    // written by the master only.
+    const bool writer = Pstream::master();
+    const fileName postDir = runTime.globalPath()/"postProcessing";
     const scalar tKeep = runTime.value() + 0.5*runTime.deltaTValue();
     std::ofstream wellsCsv;
     std::ofstream balanceCsv;
-    openLog
-    (
-        wellsCsv, runTime.path()/"postProcessing"/"wells.csv",
-        "time,well,mode,rate,bhp", tKeep
-    );
-    openLog
-    (
-        balanceCsv, runTime.path()/"postProcessing"/"balance.csv",
-        "time,accumulation,injected,relative_error", tKeep
-    );
+    if (writer)
+    {
+        mkDir(postDir);
+        openLog(wellsCsv, postDir/"wells.csv", "time,well,mode,rate,bhp", tKeep);
+        openLog
+        (
+            balanceCsv, postDir/"balance.csv",
+            "time,accumulation,injected,relative_error", tKeep
+        );
+    }
 
     Info<< "\nStarting time loop\n" << endl;
     while (runTime.loop())
@@ -205,22 +229,32 @@ int main(int argc, char *argv[])
         if (multiRate.size())
         {
             // sum_c lambda_c (pw_r - p0_c - sum_s pw_s g_s,c) = Q_r for each rate well r
+            // (the sums over cells of every processor: packed, reduced, unpacked)
             const label n = multiRate.size();
+            scalarList sums(n*(n + 1), Zero);  // a row by row, then b
+            forAll(multiRate, r)
+            {
+                const DarcyWell& w = wells[multiRate[r]];
+                forAll(w.cells, i)
+                {
+                    const label c = w.cells[i];
+                    sums[n*n + r] += w.lambda[i]*p[c];
+                    sums[n*r + r] += w.lambda[i];
+                    forAll(multiRate, s)
+                    {
+                        sums[n*r + s] -= w.lambda[i]*response[s][c];
+                    }
+                }
+            }
+            sumAll(sums);
             List<scalarList> a(n, scalarList(n, Zero));
             scalarList b(n, Zero);
             forAll(multiRate, r)
             {
-                const DarcyWell& w = wells[multiRate[r]];
-                b[r] = w.value;
-                forAll(w.cells, i)
+                b[r] = wells[multiRate[r]].value + sums[n*n + r];
+                forAll(multiRate, s)
                 {
-                    const label c = w.cells[i];
-                    b[r] += w.lambda[i]*p[c];
-                    a[r][r] += w.lambda[i];
-                    forAll(multiRate, s)
-                    {
-                        a[r][s] -= w.lambda[i]*response[s][c];
-                    }
+                    a[r][s] = sums[n*r + s];
                 }
             }
             const scalarList pw = solveDense(a, b);
@@ -233,14 +267,18 @@ int main(int argc, char *argv[])
         }
 
         // check: well rates and the mass balance of the step
-        scalar wellVolume = 0;
+        // (local parts, one reduction for all wells: the flowing pressure of a
+        // single-cell rate well comes from its one processor, rates are sums)
+        scalarList part(wells.size(), Zero);
         forAll(wells, wi)
         {
             DarcyWell& w = wells[wi];
-            if (w.rateControl && w.cells.size() == 1)
+            if (w.rateControl && w.nCells == 1)
             {
-                w.rate = w.value;
-                w.bhp = p[w.cells[0]] + w.value/w.lambda[0];
+                if (w.cells.size())
+                {
+                    part[wi] = p[w.cells[0]] + w.value/w.lambda[0];
+                }
             }
             else
             {
@@ -248,16 +286,33 @@ int main(int argc, char *argv[])
                 {
                     w.bhp = w.value;
                 }
-                w.rate = 0;
                 forAll(w.cells, i)
                 {
-                    w.rate += w.lambda[i]*(w.bhp - p[w.cells[i]]);
+                    part[wi] += w.lambda[i]*(w.bhp - p[w.cells[i]]);
                 }
             }
+        }
+        sumAll(part);
+        scalar wellVolume = 0;
+        forAll(wells, wi)
+        {
+            DarcyWell& w = wells[wi];
+            if (w.rateControl && w.nCells == 1)
+            {
+                w.rate = w.value;
+                w.bhp = part[wi];
+            }
+            else
+            {
+                w.rate = part[wi];
+            }
             wellVolume += w.rate*dt;
-            wellsCsv << runTime.value() << ',' << w.name << ','
-                << (w.rateControl ? "rate" : "bhp") << ',' << w.rate << ','
-                << w.bhp << '\n';
+            if (writer)
+            {
+                wellsCsv << runTime.value() << ',' << w.name << ','
+                    << (w.rateControl ? "rate" : "bhp") << ',' << w.rate << ','
+                    << w.bhp << '\n';
+            }
             Info<< "    well " << w.name << ": rate " << w.rate << " m^3/s, bhp "
                 << w.bhp << " Pa" << nl;
         }
@@ -265,10 +320,13 @@ int main(int argc, char *argv[])
             gSum(storage.field()*V*(p.primitiveField() - p.oldTime().primitiveField()));
         const scalar scale = max(max(mag(accumulation), mag(wellVolume)), VSMALL);
         const scalar balance = mag(accumulation - wellVolume)/scale;
-        balanceCsv << runTime.value() << ',' << accumulation << ',' << wellVolume << ','
-            << balance << '\n';
-        wellsCsv.flush();
-        balanceCsv.flush();
+        if (writer)
+        {
+            balanceCsv << runTime.value() << ',' << accumulation << ',' << wellVolume
+                << ',' << balance << '\n';
+            wellsCsv.flush();
+            balanceCsv.flush();
+        }
         Info<< "    mass balance: accumulation " << accumulation << " m^3, wells "
             << wellVolume << " m^3, relative error " << balance << nl;
 
