@@ -109,6 +109,8 @@ class WithRelaxationFallback final : public MechanicsSolver {
   std::string name() const override { return primary_.name(); }
   SolveStats solve(const Model& m, Eigen::VectorXd& u) override {
     SolveStats st = primary_.solve(m, u);
+    ++solves;
+    passes += st.iterations;
     if (st.converged || primary_.name() == "relaxation") return st;
     ++fallbacks;
     const SolveStats rs = relax_->solve(m, u);
@@ -121,7 +123,7 @@ class WithRelaxationFallback final : public MechanicsSolver {
     st.iterations += rs.iterations;
     return st;
   }
-  long fallbacks = 0;
+  long fallbacks = 0, solves = 0, passes = 0;
 
  private:
   MechanicsSolver& primary_;
@@ -647,6 +649,8 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
   progress.finish();
   r.flow_steps = step;
   r.relaxation_fallbacks = solver.fallbacks;
+  r.mechanics_solves = solver.solves;
+  r.mechanics_passes = solver.passes;
   r.end_time = t;
   {
     MassBalance total;

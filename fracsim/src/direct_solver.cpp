@@ -112,8 +112,6 @@ class DirectSolver final : public MechanicsSolver {
     return st;
   }
 
-  long refinements = 0;  // refinement iterations over the solver's life (diagnostics)
-
  private:
   void refine(const Model& m, Eigen::VectorXd& u, SolveStats& st) {
     double best = st.residual, checkpoint = st.residual;
@@ -131,7 +129,7 @@ class DirectSolver final : public MechanicsSolver {
       }
       Eigen::VectorXd du = solve_vector(r);
       u += du;
-      ++refinements;
+      ++st.iterations;
       std::vector<Column> up, down;
       collect_switches(m, u, up, down, false);
       st.updates += apply(up, true);

@@ -457,6 +457,8 @@ RunResult simulate(const Scene& scene, const RunOptions& opt) {
     j["coupling_passes"] = r.coupling_passes;  // flow solve + mechanics solve pairs
     j["loose_particles"] = r.loose_particles;  // no fluid force: no intact path to held rock
     j["relaxation_fallbacks"] = r.relaxation_fallbacks;
+    j["mechanics_solves"] = r.mechanics_solves;  // equilibrium solves of the coupled run
+    j["mechanics_passes"] = r.mechanics_passes;  // their factor solves
     j["end_time_s"] = r.end_time;
   }
   j["fractures"] = fracture_summary(scene, r, m, u);

@@ -5,6 +5,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <string>
 
 #include "common/fs.hpp"
 #include "fracsim/run.hpp"
@@ -58,4 +60,41 @@ TEST(Injection, HugeTimeStepStaysFiniteAndConserving) {
   const RunResult r = run_case("time: {end: 2000 s, step: 1000 s, max_step: 1000 s}");
   for (double v : r.wellbores[0].pressure) EXPECT_TRUE(std::isfinite(v));
   EXPECT_LE(r.max_mass_balance_error, 1e-8);
+}
+
+// Viscosity-dominated injection into a short notch (cases/verification/kgd_small.yaml with
+// 1000 cP at 0.026 m^3/s per m, K_m = 0.5; no in-situ stress): the inlet pressure reaches
+// ~100 MPa within 10 ms and the crack branches at the inlet, so many broken pairs touch
+// and separate at once (the direct solver's contact active set cycles; it then iterates
+// on the unilateral residual and, failing that, hands over to relaxation). It must run to
+// its end, finite and conserving. Measured: this scene ran through before the refinement
+// too; with a 10 ms step cap it needed 17 relaxation fallbacks before, 13 with it.
+TEST(Injection, ViscosityDominatedNotchRunsToTheEnd) {
+  std::string text = common::read_file(FRACPIPE_SOURCE_DIR "/cases/verification/kgd_small.yaml");
+  auto replace = [&](const std::string& from, const std::string& to) {
+    const std::size_t at = text.find(from);
+    ASSERT_NE(at, std::string::npos) << from;
+    text.replace(at, from.size(), to);
+  };
+  replace("viscosity: 0.1 cP", "viscosity: 1000 cP");
+  replace("rate: 1.0e-5 m^3/s", "rate: 0.026 m^3/s");
+  replace("time: {end: 200 s, step: 1 s, max_step: 5 s}",
+          "time: {end: 0.12 s, step: 0.001 s, max_step: 0.005 s}");
+  Scene s = parse_scene(text, "kgd_small.yaml (viscous)");
+  RunOptions o;
+  o.cache_dir = "-";
+  o.quiet = true;
+  const RunResult r = simulate(s, o);
+  EXPECT_NEAR(r.end_time, 0.12, 1e-9);
+  EXPECT_GT(r.events.size(), 20u);  // the notch grew
+  ASSERT_EQ(r.wellbores.size(), 1u);
+  for (double v : r.wellbores[0].pressure) ASSERT_TRUE(std::isfinite(v));
+  for (double v : r.pore_pressure) ASSERT_TRUE(std::isfinite(v));
+  EXPECT_LE(r.max_mass_balance_error, 1e-8);
+  EXPECT_LE(r.cumulative_mass_balance_error, 1e-8);
+  std::printf(
+      "viscous notch: %zu breaks, %ld mechanics solves, %ld factor passes, %ld "
+      "relaxation fallbacks, peak %.1f MPa\n",
+      r.events.size(), r.mechanics_solves, r.mechanics_passes, r.relaxation_fallbacks,
+      *std::max_element(r.wellbores[0].pressure.begin(), r.wellbores[0].pressure.end()) / 1e6);
 }

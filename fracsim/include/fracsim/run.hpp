@@ -70,6 +70,8 @@ struct RunResult {
   long flow_steps = 0, time_step_cuts = 0, coupling_passes = 0;
   long loose_particles = 0;       // broken loose (no intact path to a held piece) at the end
   long relaxation_fallbacks = 0;  // mechanics solves the relaxation solver had to finish
+  long mechanics_solves = 0;      // equilibrium solves in the coupled run
+  long mechanics_passes = 0;      // their factor solves (active-set passes and refinements)
   double end_time = 0;
   double final_residual = 0;
 };
