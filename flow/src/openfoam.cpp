@@ -384,6 +384,10 @@ void write_case(const std::string& dir_name, const Case& c, const Options& optio
   if (options.linear_solver != "GAMG" && options.linear_solver != "PCG")
     bad("linear_solver", "expected GAMG or PCG, got " + options.linear_solver);
   if (!(options.tolerance > 0)) bad("tolerance", "must be > 0");
+  if (!(options.balance_tolerance > 0)) bad("balance_tolerance", "must be > 0");
+  if (!(options.correction_rel_tol > 0 && options.correction_rel_tol < 1))
+    bad("correction_rel_tol", "must be in (0, 1)");
+  if (options.max_balance_corrections < 0) bad("max_balance_corrections", "must be >= 0");
   if (options.write_interval <= 0) bad("write_interval", "must be > 0");
   if (options.processors <= 0) bad("processors", "must be > 0");
   const auto wi = well_indices(c);
@@ -452,10 +456,19 @@ void write_case(const std::string& dir_name, const Case& c, const Options& optio
   const std::string solver = options.linear_solver == "GAMG"
                                  ? "solver GAMG; smoother GaussSeidel; nCellsInCoarsestLevel 10;"
                                  : "solver PCG; preconditioner DIC;";
+  // p: the step's solve; pCorr: the mass-balance corrections (a residual solved from zero:
+  // the normalised residual starts at 1, so relTol is what stops it); massBalance: the
+  // solver corrects until |accumulation - well volume| <= balance_tolerance * the step's
+  // flow (options.hpp).
   write_text(dir / "system" / "fvSolution",
              header("dictionary", "system", "fvSolution") + "solvers\n{\n    p\n    {\n        " +
                  solver + "\n        tolerance " + num(options.tolerance) +
-                 ";\n        relTol 0;\n        maxIter 10000;\n    }\n}\n");
+                 ";\n        relTol 0;\n        maxIter 10000;\n    }\n    pCorr\n    {\n        " +
+                 solver + "\n        tolerance 1e-12;\n        relTol " +
+                 num(options.correction_rel_tol) +
+                 ";\n        maxIter 10000;\n    }\n}\n\nmassBalance\n{\n    tolerance " +
+                 num(options.balance_tolerance) + ";\n    maxCorrections " +
+                 std::to_string(options.max_balance_corrections) + ";\n}\n");
 
   if (options.processors > 1) {
     // Slabs of a Cartesian grid (method simple): each prime factor of N, largest first,

@@ -34,9 +34,28 @@ struct Options {
   // GAMG with GaussSeidel never reached the 1e-10 normalised residual on 100x100 and
   // 200x200 grids (every step hit the 10000-iteration cap) while PCG took 212 and 432.
   std::string linear_solver = "PCG";
-  // Normalised residual of OpenFOAM's solvers, relTol 0. DESIGN 8: near 1e-10 or mass
-  // drifts.
+  // Normalised residual of OpenFOAM's solver for the step's pressure, relTol 0. It does
+  // not by itself make a step conservative: OpenFOAM evaluates A p as diag p_i - sum T p_j,
+  // whose round-off (eps T |p| a cell; fracture transmissibilities ~1e11 times the storage
+  // term, p ~ 4e7 Pa) is far above a step's flow, and in a 100 nD matrix the normalised
+  // residual of p_old can already be below 1e-10, so PCG stops after 0-20 iterations. On
+  // the quickstart mapper case the plain solve's balance errors were 0.6-159% at 1e-10 and
+  // up to 4e-5 at 1e-15. The solver therefore corrects each step (iterative refinement:
+  // the residual in flux form, a correction solved from zero, system/fvSolution pCorr
+  // and massBalance) until balance_tolerance holds.
   double tolerance = 1e-10;
+  // Per-step mass balance the solver enforces: |accumulation - well volume| <= this times
+  // max(|accumulation|, |well volume|) (relative_error of postProcessing/balance.csv),
+  // with at most max_balance_corrections corrections a step, stopping early when one no
+  // longer halves the imbalance (the rounding of the stored pressures: a BHP well in a
+  // fracture cell has p within millipascals of p_w, so its rate is known to ~eps p /
+  // (p - p_w), measured 1e-7..2.3e-7 on the quickstart case); a step left above it is
+  // logged with a warning. docs/scale-out.md has the measurements.
+  double balance_tolerance = 1e-6;
+  int max_balance_corrections = 10;
+  // relTol of each correction's solve (pCorr; from zero, so relative to the residual it
+  // corrects). 1e-4: one correction a step on the quickstart case; 1e-2 stalled on a step.
+  double correction_rel_tol = 1e-4;
   int write_interval = 1;  // write a time folder every N steps (the last one always)
   // MPI processes of the solver. 1: serial. N > 1: write_case adds
   // system/decomposeParDict (numberOfSubdomains N, method simple: slabs along

@@ -17,6 +17,17 @@ Description
     its flowing pressure by superposition (one extra solve per such well, done
     once while the time step stays the same).
 
+    Mass balance: each step, after the linear solve, the residual is evaluated
+    in flux form (T_f (p_n - p_o) per face, accumulation from p - p_old, wells
+    from lambda (p_w - p)) and a correction is solved for (pCorr, from zero)
+    and added until |accumulation - well volume| is at most massBalance
+    tolerance (system/fvSolution, default 1e-6) times the step's flow, at most
+    maxCorrections (default 10) times, and while each correction still at least
+    halves the imbalance (below that the rounding of the stored pressures rules). (OpenFOAM's own residual, diag p_i -
+    sum T p_j, has a round-off of eps T |p| per cell, which with fracture
+    transmissibilities and p ~ 1e7 Pa is far above a step's flow: the balance
+    of the plain solve stalls at ~1e-5 whatever the tolerance.)
+
     Writes per step postProcessing/wells.csv (time,well,mode,rate,bhp; rate in
     m^3/s, injection positive) and postProcessing/balance.csv
     (time,accumulation,injected,relative_error), both with 17 digits. A
@@ -105,6 +116,32 @@ int main(int argc, char *argv[])
     List<DarcyWell> wells = readWells(mesh, K, mu.value());
     const scalarField& V = mesh.V();
 
+    // The pressure is solved for as pS = p - pShift, pShift the first BHP well's
+    // pressure (0 without one); p = pS + pShift is what is written. A BHP well in a
+    // fracture cell (WI/mu ~1e-6..1e-5 m^3/(Pa s)) keeps its cells within
+    // millipascals of p_w, so with the absolute p (~1e7 Pa, spacing 2e-9 Pa) its rate
+    // lambda (p_w - p) would be known to eps p / (p - p_w) only (measured 3.6e-6 of
+    // the rate); relative to p_w the well cells' pressures are exact to eps of that
+    // difference. Storage and fluxes see differences only, so nothing else changes.
+    scalar pShift = 0;
+    forAll(wells, wi)
+    {
+        if (!wells[wi].rateControl)
+        {
+            pShift = wells[wi].value;
+            break;
+        }
+    }
+    volScalarField pS
+    (
+        IOobject("pS", runTime.timeName(), mesh, IOobject::NO_READ, IOobject::NO_WRITE),
+        mesh,
+        dimensionedScalar(dimPressure, Zero),
+        p.boundaryField().types()
+    );
+    pS.primitiveFieldRef() = p.primitiveField() - pShift;
+    pS.correctBoundaryConditions();
+
     // Constant well terms (per unit volume): implicit coefficients of every BHP well
     // and multi-cell rate well, explicit sources of BHP wells and single-cell rate
     // wells.
@@ -144,7 +181,7 @@ int main(int argc, char *argv[])
             wellSp[c] += w.lambda[i]/V[c];
             if (!w.rateControl)
             {
-                wellSu[c] += w.lambda[i]*w.value/V[c];
+                wellSu[c] += w.lambda[i]*(w.value - pShift)/V[c];
             }
         }
         if (w.rateControl)
@@ -166,6 +203,106 @@ int main(int argc, char *argv[])
     // Responses of p to a unit flowing pressure of each multi-cell rate well.
     PtrList<volScalarField> response(multiRate.size());
     scalar responseDeltaT = -1;
+
+    // Solves assemble(f) == rhs with the multi-cell rate wells' flowing pressures as
+    // unknowns: f with those wells at p_w = 0, the responses to a unit p_w (once per
+    // time step size), then p_w from sum_c lambda_c (pw_r - f_c - sum_s pw_s g_s,c)
+    // = target_r and f += sum_s pw_s g_s. With f starting from zero and rhs a
+    // residual, the same solve gives a correction (targets: the rate residuals).
+    auto solveStep =
+    [&]
+    (
+        volScalarField& f,
+        const volScalarField::Internal& rhs,
+        const scalarList& target,
+        scalarList& pwOut
+    )
+    {
+        const scalar dt = runTime.deltaTValue();
+        fvScalarMatrix fEqn(assemble(f) == rhs);
+        // a correction (pCorr) with its own solver settings when fvSolution has them
+        const word dictName =
+            mesh.solutionDict().subDict("solvers").found(f.name()) ? f.name() : word("p");
+        fEqn.solve(mesh.solverDict(dictName));
+        if (!multiRate.size())
+        {
+            return;
+        }
+        if (responseDeltaT != dt)
+        {
+            forAll(multiRate, r)
+            {
+                const DarcyWell& w = wells[multiRate[r]];
+                response.set
+                (
+                    r,
+                    new volScalarField
+                    (
+                        IOobject("response_" + w.name, runTime.timeName(), mesh),
+                        mesh,
+                        dimensionedScalar(dimPressure, Zero),
+                        zeroGradientFvPatchScalarField::typeName
+                    )
+                );
+                volScalarField::Internal g
+                (
+                    IOobject("rhs", runTime.timeName(), mesh),
+                    mesh,
+                    dimensionedScalar(inv(dimTime), Zero)
+                );
+                forAll(w.cells, i)
+                {
+                    g[w.cells[i]] = w.lambda[i]/V[w.cells[i]];
+                }
+                fvScalarMatrix gEqn(assemble(response[r]) == g);
+                gEqn.solve(mesh.solverDict("p"));
+            }
+            responseDeltaT = dt;
+        }
+        // (the sums over cells of every processor: packed, reduced, unpacked)
+        const label n = multiRate.size();
+        scalarList sums(n*(n + 1), Zero);  // a row by row, then b
+        forAll(multiRate, r)
+        {
+            const DarcyWell& w = wells[multiRate[r]];
+            forAll(w.cells, i)
+            {
+                const label c = w.cells[i];
+                sums[n*n + r] += w.lambda[i]*f[c];
+                sums[n*r + r] += w.lambda[i];
+                forAll(multiRate, s)
+                {
+                    sums[n*r + s] -= w.lambda[i]*response[s][c];
+                }
+            }
+        }
+        sumAll(sums);
+        List<scalarList> a(n, scalarList(n, Zero));
+        scalarList b(n, Zero);
+        forAll(multiRate, r)
+        {
+            b[r] = target[r] + sums[n*n + r];
+            forAll(multiRate, s)
+            {
+                a[r][s] = sums[n*r + s];
+            }
+        }
+        pwOut = solveDense(a, b);
+        forAll(multiRate, s)
+        {
+            f.primitiveFieldRef() += pwOut[s]*response[s].primitiveField();
+        }
+        f.correctBoundaryConditions();
+    };
+
+    // Per-step mass balance (system/fvSolution massBalance): corrections until the
+    // summed |residual| is at most tolerance times the step's net flow, at most
+    // maxCorrections of them.
+    const dictionary balanceDict =
+        mesh.solutionDict().subOrEmptyDict("massBalance");
+    const scalar balanceTol = balanceDict.lookupOrDefault<scalar>("tolerance", 1e-6);
+    const label maxBalanceCorr =
+        balanceDict.lookupOrDefault<label>("maxCorrections", 10);
 
     // postProcessing/ of the case folder (globalPath: not processorN/ in parallel),
     // written by the master only.
@@ -192,78 +329,165 @@ int main(int argc, char *argv[])
         const scalar dt = runTime.deltaTValue();
 
         // assemble -> solve (pressure with rate wells at p_w = 0, then responses)
-        fvScalarMatrix pEqn(assemble(p) == storage/runTime.deltaT()*p.oldTime()() + wellSu);
-        pEqn.solve(mesh.solverDict("p"));
-
-        if (multiRate.size() && responseDeltaT != dt)
+        const volScalarField::Internal rhs0
+        (
+            "rhs0", storage/runTime.deltaT()*pS.oldTime()() + wellSu
+        );
+        scalarList targets(multiRate.size(), Zero);
+        forAll(multiRate, r)
         {
-            forAll(multiRate, r)
-            {
-                const DarcyWell& w = wells[multiRate[r]];
-                response.set
-                (
-                    r,
-                    new volScalarField
-                    (
-                        IOobject("response_" + w.name, runTime.timeName(), mesh),
-                        mesh,
-                        dimensionedScalar(dimPressure, Zero),
-                        zeroGradientFvPatchScalarField::typeName
-                    )
-                );
-                volScalarField::Internal rhs
-                (
-                    IOobject("rhs", runTime.timeName(), mesh),
-                    mesh,
-                    dimensionedScalar(inv(dimTime), Zero)
-                );
-                forAll(w.cells, i)
-                {
-                    rhs[w.cells[i]] = w.lambda[i]/V[w.cells[i]];
-                }
-                fvScalarMatrix gEqn(assemble(response[r]) == rhs);
-                gEqn.solve(mesh.solverDict("p"));
-            }
-            responseDeltaT = dt;
+            targets[r] = wells[multiRate[r]].value;
         }
-        if (multiRate.size())
+        scalarList pw(multiRate.size(), Zero);
+        solveStep(pS, rhs0, targets, pw);
+
+        // Mass-balance corrections (iterative refinement). The Krylov solver's
+        // residual is evaluated as diag*p_i - sum T p_j: with fracture
+        // transmissibilities ~1e11 times the storage term and p ~ 1e7 Pa, its
+        // round-off (eps T |p| per cell) is far above the step's flow, so no
+        // tolerance makes the pressure conservative. The true residual is computed
+        // here in flux form (T (p_j - p_i), accumulation from p - p_old, wells
+        // from lambda (p_w - p)), whose round-off scales with the pressure
+        // differences instead, and the correction is solved for and added until
+        // the summed |residual| is below balanceTolerance times the step's flow.
+        label nCorr = 0;
+        scalar ratio = 0;
+        scalar lastRatio = GREAT;
+        bool stalled = false;
+        scalar gross = 0;
+        for (;;)
         {
-            // sum_c lambda_c (pw_r - p0_c - sum_s pw_s g_s,c) = Q_r for each rate well r
-            // (the sums over cells of every processor: packed, reduced, unpacked)
-            const label n = multiRate.size();
-            scalarList sums(n*(n + 1), Zero);  // a row by row, then b
-            forAll(multiRate, r)
+            scalarField r(mesh.nCells(), Zero);
+            scalarList rw(multiRate.size(), Zero);
+            scalar flow = 0;     // net well rate (m^3/s)
+            scalar accRate = 0;  // net accumulation rate (m^3/s)
             {
-                const DarcyWell& w = wells[multiRate[r]];
-                forAll(w.cells, i)
+                const scalarField& pc = pS.primitiveField();
+                const scalarField& po = pS.oldTime().primitiveField();
+                const surfaceScalarField flux(Tf*mesh.magSf()*fvc::snGrad(pS));
+                const scalarField& fi = flux.primitiveField();
+                const labelUList& own = mesh.owner();
+                const labelUList& nei = mesh.neighbour();
+                forAll(fi, facei)
                 {
-                    const label c = w.cells[i];
-                    sums[n*n + r] += w.lambda[i]*p[c];
-                    sums[n*r + r] += w.lambda[i];
-                    forAll(multiRate, s)
+                    r[own[facei]] += fi[facei];
+                    r[nei[facei]] -= fi[facei];
+                }
+                forAll(flux.boundaryField(), patchi)
+                {
+                    if (mesh.boundary()[patchi].coupled())
                     {
-                        sums[n*r + s] -= w.lambda[i]*response[s][c];
+                        const scalarField& pf = flux.boundaryField()[patchi];
+                        const labelUList& fc = mesh.boundary()[patchi].faceCells();
+                        forAll(pf, i)
+                        {
+                            r[fc[i]] += pf[i];
+                        }
+                    }
+                }
+                forAll(pc, c)
+                {
+                    const scalar acc = storage[c]*V[c]*(pc[c] - po[c])/dt;
+                    r[c] -= acc;
+                    accRate += acc;
+                }
+                forAll(wells, wi)
+                {
+                    const DarcyWell& w = wells[wi];
+                    if (w.rateControl && w.nCells == 1)
+                    {
+                        if (w.cells.size())
+                        {
+                            r[w.cells[0]] += w.value;
+                        }
+                        flow += w.cells.size() ? w.value : 0;
+                        continue;
+                    }
+                    scalar pwi = w.value - pShift;
+                    label ri = -1;
+                    if (w.rateControl)
+                    {
+                        ri = multiRate.find(wi);
+                        pwi = pw[ri];
+                    }
+                    forAll(w.cells, i)
+                    {
+                        const scalar q = w.lambda[i]*(pwi - pc[w.cells[i]]);
+                        r[w.cells[i]] += q;
+                        flow += q;
+                        if (ri >= 0)
+                        {
+                            rw[ri] += q;
+                        }
                     }
                 }
             }
+            scalarList sums(4 + multiRate.size(), Zero);
+            sums[0] = sum(r);
+            sums[3] = sum(mag(r));
+            sums[1] = flow;
+            sums[2] = accRate;
+            forAll(rw, k)
+            {
+                sums[4 + k] = rw[k];
+            }
             sumAll(sums);
-            List<scalarList> a(n, scalarList(n, Zero));
-            scalarList b(n, Zero);
-            forAll(multiRate, r)
+            scalar net = mag(sums[0]);
+            forAll(multiRate, k)
             {
-                b[r] = wells[multiRate[r]].value + sums[n*n + r];
-                forAll(multiRate, s)
-                {
-                    a[r][s] = sums[n*r + s];
-                }
+                rw[k] = wells[multiRate[k]].value - sums[4 + k];
+                net += mag(rw[k]);
             }
-            const scalarList pw = solveDense(a, b);
-            forAll(multiRate, s)
+            const scalar flowScale =
+                max(max(mag(sums[1]), mag(sums[2])), VSMALL);
+            ratio = net/flowScale;
+            gross = sums[3]/flowScale;
+            // A correction that no longer halves the imbalance has hit the
+            // rounding of the stored pressures (e.g. a BHP well in a fracture
+            // cell: its rate is lambda (p_w - p) with p within millipascals of
+            // p_w, so it is known to ~eps p / (p - p_w) only).
+            stalled = nCorr > 0 && ratio > 0.5*lastRatio;
+            if (ratio <= balanceTol || nCorr >= maxBalanceCorr || stalled)
             {
-                p.primitiveFieldRef() += pw[s]*response[s].primitiveField();
-                wells[multiRate[s]].bhp = pw[s];
+                break;
             }
-            p.correctBoundaryConditions();
+            lastRatio = ratio;
+            ++nCorr;
+            volScalarField::Internal rhs
+            (
+                IOobject("rhsCorr", runTime.timeName(), mesh),
+                mesh,
+                dimensionedScalar(inv(dimTime), Zero)
+            );
+            rhs.field() = r/V;
+            volScalarField e
+            (
+                IOobject("pCorr", runTime.timeName(), mesh),
+                mesh,
+                dimensionedScalar(dimPressure, Zero),
+                p.boundaryField().types()
+            );
+            scalarList dpw(multiRate.size(), Zero);
+            solveStep(e, rhs, rw, dpw);
+            pS.primitiveFieldRef() += e.primitiveField();
+            pS.correctBoundaryConditions();
+            forAll(pw, k)
+            {
+                pw[k] += dpw[k];
+            }
+        }
+        forAll(multiRate, k)
+        {
+            wells[multiRate[k]].bhp = pw[k] + pShift;
+        }
+        Info<< "    mass-balance corrections " << nCorr << ", |sum residual| / flow "
+            << ratio << ", sum |residual| / flow " << gross << nl;
+        if (ratio > balanceTol)
+        {
+            WarningInFunction
+                << "time " << runTime.timeName() << ": |sum residual| / flow "
+                << ratio << " above massBalance tolerance " << balanceTol << " after "
+                << nCorr << " corrections" << (stalled ? " (stalled)" : "") << endl;
         }
 
         // check: well rates and the mass balance of the step
@@ -277,18 +501,25 @@ int main(int argc, char *argv[])
             {
                 if (w.cells.size())
                 {
-                    part[wi] = p[w.cells[0]] + w.value/w.lambda[0];
+                    part[wi] = pS[w.cells[0]] + w.value/w.lambda[0];
                 }
             }
             else
             {
+                // the flowing pressure relative to pShift (exact for a BHP well;
+                // for a multi-cell rate well the solved pw, not bhp - pShift)
+                scalar pwS = w.value - pShift;
                 if (!w.rateControl)
                 {
                     w.bhp = w.value;
                 }
+                else
+                {
+                    pwS = pw[multiRate.find(wi)];
+                }
                 forAll(w.cells, i)
                 {
-                    part[wi] += w.lambda[i]*(w.bhp - p[w.cells[i]]);
+                    part[wi] += w.lambda[i]*(pwS - pS[w.cells[i]]);
                 }
             }
         }
@@ -300,7 +531,7 @@ int main(int argc, char *argv[])
             if (w.rateControl && w.nCells == 1)
             {
                 w.rate = w.value;
-                w.bhp = part[wi];
+                w.bhp = part[wi] + pShift;
             }
             else
             {
@@ -317,7 +548,7 @@ int main(int argc, char *argv[])
                 << w.bhp << " Pa" << nl;
         }
         const scalar accumulation =
-            gSum(storage.field()*V*(p.primitiveField() - p.oldTime().primitiveField()));
+            gSum(storage.field()*V*(pS.primitiveField() - pS.oldTime().primitiveField()));
         const scalar scale = max(max(mag(accumulation), mag(wellVolume)), VSMALL);
         const scalar balance = mag(accumulation - wellVolume)/scale;
         if (writer)
@@ -330,6 +561,8 @@ int main(int argc, char *argv[])
         Info<< "    mass balance: accumulation " << accumulation << " m^3, wells "
             << wellVolume << " m^3, relative error " << balance << nl;
 
+        p.primitiveFieldRef() = pS.primitiveField() + pShift;
+        p.correctBoundaryConditions();
         runTime.write();
         runTime.printExecutionTime(Info);
     }
