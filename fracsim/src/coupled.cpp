@@ -3,8 +3,10 @@
 // particles with the pore pressures, equilibrate and break bonds, update the apertures.
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <numeric>
+#include <unordered_map>
 
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
@@ -14,9 +16,8 @@
 #include "fracsim/run.hpp"
 
 namespace fracsim::detail {
-namespace {
 
-double pair_opening(const Model& m, int i, int j, const Eigen::VectorXd& u) {
+static double pair_opening(const Model& m, int i, int j, const Eigen::VectorXd& u) {
   const Packing& p = m.packing();
   const double dx = p.x[j] - p.x[i], dy = p.y[j] - p.y[i], len = std::hypot(dx, dy);
   return (dx * (u[3 * j] - u[3 * i]) + dy * (u[3 * j + 1] - u[3 * i + 1])) / len;
@@ -24,13 +25,19 @@ double pair_opening(const Model& m, int i, int j, const Eigen::VectorXd& u) {
 
 // Apertures of the flow lattice from the mechanics. A broken (or pre-cut) bond's throat is
 // a fracture with the pair's opening as aperture. An unbonded pair is a void between the
-// discs, not a crack: it opens as a fracture only where a crack passes, i.e. when both of
-// its pores also touch a broken bond; otherwise it carries matrix flow only (so elastic
-// opening of unbonded pairs far from cracks does not fake conductance in a tight matrix).
+// discs, not a crack: it opens as a fracture only where a crack passes, i.e. when the pair
+// separates and one of its pores is part of the crack (touches a broken bond, or is
+// reached that way through such a void, up to kVoidLayers voids deep). A straight crack
+// crosses triangles whose crossed edges are both unbonded (pairs whose gap exceeded the
+// bonding distance); without that reach the crack's flow path would stop there
+// (measured: a rigidly opened straight crack carried 1e-7 of its parallel-plate flow).
+// Elsewhere unbonded pairs carry matrix flow only, so the elastic opening of voids far
+// from cracks does not fake conductance in a tight matrix.
 void update_apertures(const Model& m, const Eigen::VectorXd& u, FlowLattice& lat,
                       const std::vector<int>& throat_bond) {
+  constexpr int kVoidLayers = 3;
   const int nt = lat.throats();
-  std::vector<char> pore_cracked(lat.pores(), 0);
+  std::vector<char> pore_cracked(lat.pores(), 0), void_open(nt, 0);
   for (int t = 0; t < nt; ++t) {
     const int b = throat_bond[t];
     if (b >= 0 && m.state[b] != BondState::kIntact) {
@@ -38,26 +45,100 @@ void update_apertures(const Model& m, const Eigen::VectorXd& u, FlowLattice& lat
       pore_cracked[lat.throat(t).b] = 1;
     }
   }
+  for (int layer = 0; layer < kVoidLayers; ++layer) {
+    std::vector<int> reached;
+    for (int t = 0; t < nt; ++t) {
+      const Throat& th = lat.throat(t);
+      if (throat_bond[t] >= 0 || void_open[t] || !(pore_cracked[th.a] || pore_cracked[th.b]))
+        continue;
+      if (!(pair_opening(m, th.i, th.j, u) > 0)) continue;
+      void_open[t] = 1;
+      reached.push_back(pore_cracked[th.a] ? th.b : th.a);
+    }
+    if (reached.empty()) break;
+    for (int k : reached) pore_cracked[k] = 1;
+  }
+  // Which throats carry the crack, then each one's aperture and length along the crack.
+  const Packing& p = m.packing();
+  std::vector<char> in_crack(nt, 0);
+  for (int t = 0; t < nt; ++t) {
+    const int b = throat_bond[t];
+    in_crack[t] = (b >= 0 && m.state[b] != BondState::kIntact) || void_open[t];
+  }
+  // Where the crack crosses a pair: its contact point on the line between the centres.
+  auto contact = [&](int t, double& x, double& y) {
+    const Throat& th = lat.throat(t);
+    const double f = p.r[th.i] / (p.r[th.i] + p.r[th.j]);
+    x = p.x[th.i] + f * (p.x[th.j] - p.x[th.i]);
+    y = p.y[th.i] + f * (p.y[th.j] - p.y[th.i]);
+  };
+  // The crack's local direction at each of its throats: the principal axis of the contact
+  // points of the crack throats within kReach mean particle diameters (a least-squares line
+  // through them; it smooths the zig-zag of the crossings about the crack's line).
+  constexpr double kReach = 2.5;
+  double rsum = 0;
+  for (double r : p.r) rsum += r;
+  const double reach = kReach * 2 * rsum / std::max<std::size_t>(1, p.size());
+  std::vector<int> crack_throats;
+  std::vector<double> cxs(nt), cys(nt);
+  for (int t = 0; t < nt; ++t)
+    if (in_crack[t]) {
+      contact(t, cxs[t], cys[t]);
+      crack_throats.push_back(t);
+    }
+  std::unordered_map<long long, std::vector<int>> grid;
+  auto cell = [&](double x, double y) {
+    return (static_cast<long long>(std::floor(x / reach)) << 32) ^
+           static_cast<long long>(static_cast<std::uint32_t>(std::floor(y / reach)));
+  };
+  for (int t : crack_throats) grid[cell(cxs[t], cys[t])].push_back(t);
   for (int t = 0; t < nt; ++t) {
     const Throat& th = lat.throat(t);
-    const int b = throat_bond[t];
-    const bool broken = b >= 0 && m.state[b] != BondState::kIntact;
-    const bool void_in_crack = b < 0 && pore_cracked[th.a] && pore_cracked[th.b];
-    if (!broken && !void_in_crack) {
+    if (!in_crack[t]) {
       if (lat.is_open(t)) lat.close(t);
       continue;
     }
-    const double open = std::max(0.0, pair_opening(m, th.i, th.j, u));
-    if (!lat.is_open(t) || lat.aperture(t) != open) {
-      lat.set_aperture(t, open);
-      // The crack runs across the pair: its tangent is normal to the pair's line.
-      const Packing& p = m.packing();
-      const double dx = p.x[th.j] - p.x[th.i], dy = p.y[th.j] - p.y[th.i];
-      const double len = std::hypot(dx, dy);
-      lat.set_fracture_direction(t, -dy / len, dx / len);
+    // The aperture is the pair's relative displacement normal to the local crack, and the
+    // throat stands for the crack length between its pores measured along it. (The pair's
+    // separation along its own line, the seed's "separation distance", gives w cos(theta)
+    // for a pair at theta to the crack normal, and the flow falls with cos^3: measured, a
+    // rigidly opened straight crack then carried 3% of its parallel-plate flow.)
+    const double x0 = cxs[t], y0 = cys[t];
+    double sx = 0, sy = 0, sxx = 0, sxy = 0, syy = 0;
+    int n = 0;
+    const long long gx = static_cast<long long>(std::floor(x0 / reach));
+    const long long gy = static_cast<long long>(std::floor(y0 / reach));
+    for (long long dxc = -1; dxc <= 1; ++dxc)
+      for (long long dyc = -1; dyc <= 1; ++dyc) {
+        const auto it = grid.find(((gx + dxc) << 32) ^
+                                  static_cast<long long>(static_cast<std::uint32_t>(gy + dyc)));
+        if (it == grid.end()) continue;
+        for (int o : it->second) {
+          const double qx = cxs[o] - x0, qy = cys[o] - y0;
+          if (qx * qx + qy * qy > reach * reach) continue;
+          sx += qx, sy += qy, sxx += qx * qx, sxy += qx * qy, syy += qy * qy, ++n;
+        }
+      }
+    const double ex = p.x[th.j] - p.x[th.i], ey = p.y[th.j] - p.y[th.i];
+    const double len = std::hypot(ex, ey);
+    double tx = -ey / len, ty = ex / len;  // fallback: normal to the pair
+    if (n >= 3) {
+      const double mx = sx / n, my = sy / n;
+      const double cxx = sxx / n - mx * mx, cxy = sxy / n - mx * my, cyy = syy / n - my * my;
+      // Major eigenvector of [[cxx, cxy], [cxy, cyy]].
+      const double ang = 0.5 * std::atan2(2 * cxy, cxx - cyy);
+      if (cxx + cyy > 0) tx = std::cos(ang), ty = std::sin(ang);
     }
+    double nx = -ty, ny = tx;
+    if (nx * ex + ny * ey < 0) nx = -nx, ny = -ny;  // from i towards j
+    const double jx = u[3 * th.j] - u[3 * th.i], jy = u[3 * th.j + 1] - u[3 * th.i + 1];
+    const double open = std::max(0.0, nx * jx + ny * jy);
+    if (!lat.is_open(t) || lat.aperture(t) != open) lat.set_aperture(t, open);
+    lat.set_fracture_direction(t, tx, ty);
   }
 }
+
+namespace {
 
 // A well at run time: its wellbore particles and pores, its clusters' perforation pores,
 // the stage pumping now and the flow group (one pressure unknown) that stage feeds.

@@ -247,6 +247,7 @@ double FlowLattice::hydraulic_aperture(int t) const {
 
 void FlowLattice::set_fracture_length(int t, double L) {
   if (!(L > 0)) throw std::invalid_argument("flow lattice: fracture length must be positive");
+  if (frac_len_[t] == L) return;
   frac_len_[t] = L;
   touch(t);
 }

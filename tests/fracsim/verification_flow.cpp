@@ -12,6 +12,8 @@
 
 #include "fracsim/crack.hpp"
 #include "fracsim/flow_lattice.hpp"
+#include "fracsim/mechanics.hpp"
+#include "fracsim/run.hpp"
 #include "support/tolerances.hpp"
 
 using namespace fracsim;
@@ -276,6 +278,64 @@ TEST(FlowVerification, CrackCarriesParallelPlateFlow) {
       crack.size(), bonded, zigzag / along, T / exact, Tz / exact, std::max(mb, mbz));
   EXPECT_NEAR(T / exact, 1.0, fracpipe::tol::kFlowCrack);
   EXPECT_LT(std::max(mb, mbz), fracpipe::tol::kMassBalance);
+}
+
+// (e2) The same crack opened by the mechanics instead: the particles above the line moved
+// up by w/2, those below down by w/2 (a rigid opening w), and the apertures and along-crack
+// lengths derived from the displacements as the coupled run does (detail::update_apertures:
+// each broken pair's separation along its line, the crack tangent normal to the pair).
+// The lattice crack must carry the parallel-plate flow of the opening it was given.
+TEST(FlowVerification, CrackOpenedByDisplacementsCarriesParallelPlateFlow) {
+  const Packing p = packing(40, 20, 5);
+  Model m(p, MechParams{});
+  Crack c;
+  c.cx = 20;
+  c.cy = 10.05;
+  c.half_length = 25;
+  c.angle = 0.0;
+  open_crack(m, cut_bonds(p, c));
+  const double w = 2e-4;
+  Eigen::VectorXd u = Eigen::VectorXd::Zero(m.dofs());
+  for (std::size_t i = 0; i < p.size(); ++i) u[3 * i + 1] = (p.y[i] > c.cy ? 0.5 : -0.5) * w;
+  FlowParams fp;
+  fp.permeability = 1e-21;
+  FlowLattice L(p, fp);
+  std::vector<int> throat_bond(L.throats());
+  for (int t = 0; t < L.throats(); ++t) throat_bond[t] = L.throat(t).bond;
+  detail::update_apertures(m, u, L, throat_bond);
+  std::set<int> chain;
+  double bsum = 0, bmin = 1, cos_sum = 0;
+  int open = 0;
+  for (int t = 0; t < L.throats(); ++t)
+    if (L.is_open(t)) {
+      chain.insert({L.throat(t).a, L.throat(t).b});
+      bsum += L.aperture(t);
+      bmin = std::min(bmin, L.aperture(t));
+      const Throat& th = L.throat(t);
+      cos_sum += std::abs(p.y[th.j] - p.y[th.i]) /
+                 std::hypot(p.x[th.j] - p.x[th.i], p.y[th.j] - p.y[th.i]);
+      ++open;
+    }
+  ASSERT_GT(open, 60);
+  FlowSolver s(L);
+  fix_ends(L, s, Box{0, 0, 40, 20}, 1.0, 1e6, 0.0);
+  const StepStats st = s.steady();
+  std::vector<double> x, y;
+  for (int k : chain)
+    if (!s.is_fixed(k) && L.pore(k).cx > 5 && L.pore(k).cx < 35) {
+      x.push_back(L.pore(k).cx);
+      y.push_back(s.pressure()[k]);
+    }
+  const Line g = fit(x, y);
+  const double T = left_inflow(L, s, 20) / (fp.thickness * -g.slope);
+  const double exact = w * w * w / (12 * fp.viscosity);
+  std::printf(
+      "displaced crack: %d open throats, mean aperture / w = %.4f (min %.4f), mean |cos| of "
+      "the pairs to the crack normal %.4f; transmissivity / (w^3 / 12 mu) = %.4f; mass "
+      "balance %.2e\n",
+      open, bsum / open / w, bmin / w, cos_sum / open, T / exact, st.balance.relative_error());
+  EXPECT_NEAR(T / exact, 1.0, fracpipe::tol::kFlowCrack);
+  EXPECT_LT(st.balance.relative_error(), fracpipe::tol::kMassBalance);
 }
 
 // (f) Contrast 1e12 and more: nanodarcy matrix (1e-21 m^2) with an open fracture of

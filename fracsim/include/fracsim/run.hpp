@@ -81,12 +81,19 @@ RunResult simulate(const Scene& scene, const RunOptions& opt = {});
 // simulate() and write DIR/result.h5, DIR/result.xdmf, DIR/summary.json atomically.
 RunResult run_to_folder(const Scene& scene, const std::string& out_dir, const RunOptions& opt = {});
 
+class FlowLattice;
+
 namespace detail {
 Snapshot take_snapshot(const Model& m, const Eigen::VectorXd& u, double t);
 // The coupled loop (DESIGN 3.4, seed 2.4.5): flow step, fluid forces, equilibrate and
 // break, apertures updated; adaptive time steps.
 void run_coupled(const Scene& scene, Model& m, MechanicsSolver& solver, Eigen::VectorXd& u,
                  RunResult& r, common::PhaseTimer& timer);
+// Apertures of the flow lattice from the displacements u: each broken bond's throat (and
+// each bondless pair between two cracked pores) opens with the pair's separation along its
+// line; throat_bond[t] is the bond of throat t (-1: none).
+void update_apertures(const Model& m, const Eigen::VectorXd& u, FlowLattice& lat,
+                      const std::vector<int>& throat_bond);
 }  // namespace detail
 
 void write_outputs(const Scene& scene, const RunResult& r, const std::string& h5_path,
