@@ -29,7 +29,7 @@ namespace foam = flow::openfoam;
 
 namespace {
 
-// The solver's default bound (Options::balance_tolerance, 1e-6 of the step's flow), 1% for the
+// The solver's default bound (Options::balance_tolerance, 1e-7 of the step's flow), 1% for the
 // round-off of recomputing it from the written accumulation and well volume.
 const double kBalance = 1.01 * foam::Options{}.balance_tolerance;
 // Without corrections the case must be well outside the bar (measured ~1e-5 .. 1e-4).

@@ -47,11 +47,14 @@ struct Options {
   // Per-step mass balance the solver enforces: |accumulation - well volume| <= this times
   // max(|accumulation|, |well volume|) (relative_error of postProcessing/balance.csv),
   // with at most max_balance_corrections corrections a step, stopping early when one no
-  // longer halves the imbalance (the rounding of the stored pressures: a BHP well in a
-  // fracture cell has p within millipascals of p_w, so its rate is known to ~eps p /
-  // (p - p_w), measured 1e-7..2.3e-7 on the quickstart case); a step left above it is
-  // logged with a warning. docs/scale-out.md has the measurements.
-  double balance_tolerance = 1e-6;
+  // longer halves the imbalance (rounding of the stored pressures; a step left above the
+  // bound is logged with a warning). The solver works with p relative to the first BHP
+  // well's pressure (or the first multi-cell rate well's flowing pressure), so a well in
+  // a fracture cell, whose cells sit within millipascals of p_w, has its rate to eps of
+  // that difference, not to eps p / (p - p_w) (that floor was 2e-7..4e-6). Measured
+  // floors below 1e-7: ~3e-8 for a two-cell rate well in k = 8.7e-9 m^2 fracture cells.
+  // docs/scale-out.md has the measurements.
+  double balance_tolerance = 1e-7;
   int max_balance_corrections = 10;
   // relTol of each correction's solve (pCorr; from zero, so relative to the residual it
   // corrects). 1e-4: one correction a step on the quickstart case; 1e-2 stalled on a step.

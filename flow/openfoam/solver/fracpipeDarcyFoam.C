@@ -21,7 +21,7 @@ Description
     in flux form (T_f (p_n - p_o) per face, accumulation from p - p_old, wells
     from lambda (p_w - p)) and a correction is solved for (pCorr, from zero)
     and added until |accumulation - well volume| is at most massBalance
-    tolerance (system/fvSolution, default 1e-6) times the step's flow, at most
+    tolerance (system/fvSolution, default 1e-7) times the step's flow, at most
     maxCorrections (default 10) times, and while each correction still at least
     halves the imbalance (below that the rounding of the stored pressures rules). (OpenFOAM's own residual, diag p_i -
     sum T p_j, has a round-off of eps T |p| per cell, which with fracture
@@ -123,12 +123,18 @@ int main(int argc, char *argv[])
     // lambda (p_w - p) would be known to eps p / (p - p_w) only (measured 3.6e-6 of
     // the rate); relative to p_w the well cells' pressures are exact to eps of that
     // difference. Storage and fluxes see differences only, so nothing else changes.
+    // Without a BHP well the shift follows the first multi-cell rate well: after each
+    // step's first solve pS is re-shifted to that well's flowing pressure (a constant
+    // subtracted from pS and its old time: differences, fluxes and accumulation
+    // unchanged).
     scalar pShift = 0;
+    bool followRateWell = true;
     forAll(wells, wi)
     {
         if (!wells[wi].rateControl)
         {
             pShift = wells[wi].value;
+            followRateWell = false;
             break;
         }
     }
@@ -300,7 +306,7 @@ int main(int argc, char *argv[])
     // maxCorrections of them.
     const dictionary balanceDict =
         mesh.solutionDict().subOrEmptyDict("massBalance");
-    const scalar balanceTol = balanceDict.lookupOrDefault<scalar>("tolerance", 1e-6);
+    const scalar balanceTol = balanceDict.lookupOrDefault<scalar>("tolerance", 1e-7);
     const label maxBalanceCorr =
         balanceDict.lookupOrDefault<label>("maxCorrections", 10);
 
@@ -340,6 +346,20 @@ int main(int argc, char *argv[])
         }
         scalarList pw(multiRate.size(), Zero);
         solveStep(pS, rhs0, targets, pw);
+        if (followRateWell && multiRate.size())
+        {
+            // re-shift to this step's flowing pressure of the first rate well
+            const scalar d = pw[0];
+            pS.primitiveFieldRef() -= d;
+            pS.correctBoundaryConditions();
+            pS.oldTime().primitiveFieldRef() -= d;
+            pS.oldTime().correctBoundaryConditions();
+            forAll(pw, k)
+            {
+                pw[k] -= d;
+            }
+            pShift += d;
+        }
 
         // Mass-balance corrections (iterative refinement). The Krylov solver's
         // residual is evaluated as diag*p_i - sum T p_j: with fracture
