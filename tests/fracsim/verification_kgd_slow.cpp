@@ -6,7 +6,9 @@
 // lattice's own pressurised-crack test (as verification_kgd.cpp). Slow: the coupled run
 // takes 4-15 minutes on the shared 2-core machine (241 s and 857 s measured, 14 837 particles).
 //
-// MEASURED: THIS ASSERTION FAILS (seed 3; left as is, not loosened). With K_Ic = 10.82
+// MEASURED: THIS ASSERTION FAILS (seed 3; left as is, not loosened). 2026-12-14, with the
+// apertures normal to the local crack: a 1-25% short (mean -12.6%), p -17% to +61% (mean
+// +19.6%), 332 s. Before that change, with K_Ic = 10.82
 // MPa m^0.5 from the notch test, over the 66 steps with 2 a0 <= a <= W/8 the half-length
 // is 2-29% short (mean -14%) and the pressure 4-83% high (mean +33%). Why: the lattice
 // crack grows stick-slip. It arrests for long stretches (e.g. 283-418 s at a = 1.92-1.97 m,
