@@ -22,11 +22,16 @@ Description
     from lambda (p_w - p)) and a correction is solved for (pCorr, from zero)
     and added until |accumulation - well volume| is at most massBalance
     tolerance (system/fvSolution, default 1e-7) times the step's flow, at most
-    maxCorrections (default 10) times, and while each correction still at least
-    halves the imbalance (below that the rounding of the stored pressures rules). (OpenFOAM's own residual, diag p_i -
-    sum T p_j, has a round-off of eps T |p| per cell, which with fracture
-    transmissibilities and p ~ 1e7 Pa is far above a step's flow: the balance
-    of the plain solve stalls at ~1e-5 whatever the tolerance.)
+    maxCorrections (default 10) times, and while each correction still at
+    least halves the imbalance (below that the rounding of the stored
+    pressures rules). OpenFOAM's own residual, diag p_i - sum T p_j, has a
+    round-off of eps T |p| per cell, which with fracture transmissibilities
+    and p ~ 1e7 Pa is about a step's flow: the plain solve's balance stalls at
+    ~1e-5 whatever the tolerance (and in a tight matrix a 1e-10 normalised
+    residual can be met by p_old itself). The pressure is solved for relative
+    to the first BHP well's pressure (or the first multi-cell rate well's
+    flowing pressure, re-shifted each step), so a well's rate lambda (p_w - p)
+    in a fracture cell is not limited by the spacing of doubles near 1e7 Pa.
 
     Writes per step postProcessing/wells.csv (time,well,mode,rate,bhp; rate in
     m^3/s, injection positive) and postProcessing/balance.csv
