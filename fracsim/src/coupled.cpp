@@ -86,12 +86,13 @@ void update_apertures(const Model& m, const Eigen::VectorXd& u, FlowLattice& lat
       contact(t, cxs[t], cys[t]);
       crack_throats.push_back(t);
     }
-  std::unordered_map<long long, std::vector<int>> grid;
-  auto cell = [&](double x, double y) {
-    return (static_cast<long long>(std::floor(x / reach)) << 32) ^
-           static_cast<long long>(static_cast<std::uint32_t>(std::floor(y / reach)));
+  std::unordered_map<std::uint64_t, std::vector<int>> grid;
+  auto key = [](long long gx, long long gy) {  // unsigned: no shift of a negative value
+    return (static_cast<std::uint64_t>(gx) << 32) ^
+           static_cast<std::uint64_t>(static_cast<std::uint32_t>(gy));
   };
-  for (int t : crack_throats) grid[cell(cxs[t], cys[t])].push_back(t);
+  auto index = [&](double v) { return static_cast<long long>(std::floor(v / reach)); };
+  for (int t : crack_throats) grid[key(index(cxs[t]), index(cys[t]))].push_back(t);
   for (int t = 0; t < nt; ++t) {
     const Throat& th = lat.throat(t);
     if (!in_crack[t]) {
@@ -106,12 +107,10 @@ void update_apertures(const Model& m, const Eigen::VectorXd& u, FlowLattice& lat
     const double x0 = cxs[t], y0 = cys[t];
     double sx = 0, sy = 0, sxx = 0, sxy = 0, syy = 0;
     int n = 0;
-    const long long gx = static_cast<long long>(std::floor(x0 / reach));
-    const long long gy = static_cast<long long>(std::floor(y0 / reach));
+    const long long gx = index(x0), gy = index(y0);
     for (long long dxc = -1; dxc <= 1; ++dxc)
       for (long long dyc = -1; dyc <= 1; ++dyc) {
-        const auto it = grid.find(((gx + dxc) << 32) ^
-                                  static_cast<long long>(static_cast<std::uint32_t>(gy + dyc)));
+        const auto it = grid.find(key(gx + dxc, gy + dyc));
         if (it == grid.end()) continue;
         for (int o : it->second) {
           const double qx = cxs[o] - x0, qy = cys[o] - y0;
