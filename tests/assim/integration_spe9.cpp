@@ -11,18 +11,12 @@
 
 #include "assim/driver.hpp"
 #include "common/process.hpp"
+#include "support/opm.hpp"
 
 namespace fs = std::filesystem;
 
 namespace {
-bool have_flow() {
-  const std::string log = (fs::temp_directory_path() / "assim-which-flow.log").string();
-  try {
-    return common::run_program({"flow", "--help"}, log) == 0;
-  } catch (const std::exception&) {
-    return false;
-  }
-}
+using fracpipe::test::have_flow;
 }  // namespace
 
 TEST(AssimSpe9, ReducedEnsembleThroughOpmFlowFitsTheDataAndTheProducingLayers) {

@@ -25,18 +25,12 @@
 #include "assim/opm_case.hpp"
 #include "common/fs.hpp"
 #include "common/process.hpp"
+#include "support/opm.hpp"
 
 namespace fs = std::filesystem;
 
 namespace {
-bool have_flow() {
-  const std::string log = (fs::temp_directory_path() / "assim-which-flow.log").string();
-  try {
-    return common::run_program({"flow", "--help"}, log) == 0;
-  } catch (const std::exception&) {
-    return false;
-  }
-}
+using fracpipe::test::have_flow;
 
 // max over report steps and keys of |a - b| / scale, scale = max(|b| over the steps, floor)
 double max_rel(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, double floor,

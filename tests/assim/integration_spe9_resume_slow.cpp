@@ -20,6 +20,7 @@
 
 #include "common/h5.hpp"
 #include "common/process.hpp"
+#include "support/opm.hpp"
 #include "support/process.hpp"
 
 namespace fs = std::filesystem;
@@ -62,14 +63,7 @@ void expect_same_h5(const std::string& a, const std::string& b) {
   EXPECT_GT(compared, 8);
 }
 
-bool have_flow() {
-  const std::string log = (fs::temp_directory_path() / "assim-which-flow.log").string();
-  try {
-    return common::run_program({"flow", "--help"}, log) == 0;
-  } catch (const std::exception&) {
-    return false;
-  }
-}
+using fracpipe::test::have_flow;
 
 void kill_and_resume(const std::string& case_name, const std::string& method) {
   const fs::path d = fs::temp_directory_path() / ("assim_integration_spe9_resume_" + method);
