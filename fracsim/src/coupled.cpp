@@ -34,7 +34,7 @@ static double pair_opening(const Model& m, int i, int j, const Eigen::VectorXd& 
 // Elsewhere unbonded pairs carry matrix flow only, so the elastic opening of voids far
 // from cracks does not fake conductance in a tight matrix.
 void update_apertures(const Model& m, const Eigen::VectorXd& u, FlowLattice& lat,
-                      const std::vector<int>& throat_bond) {
+                      const std::vector<int>& throat_bond, const std::vector<int>& wet_pores) {
   constexpr int kVoidLayers = 3;
   const int nt = lat.throats();
   std::vector<char> pore_cracked(lat.pores(), 0), void_open(nt, 0);
@@ -64,6 +64,36 @@ void update_apertures(const Model& m, const Eigen::VectorXd& u, FlowLattice& lat
   for (int t = 0; t < nt; ++t) {
     const int b = throat_bond[t];
     in_crack[t] = (b >= 0 && m.state[b] != BondState::kIntact) || void_open[t];
+  }
+  // Only cracks the fluid can reach are fractures: those joined through crack throats to a
+  // pore that holds fluid from the start (a source the caller names, a natural fracture or
+  // a cut notch). A bond that breaks away from them (next to a wall, or where the stress
+  // of a growing fracture moves) is a dry crack in a tight matrix: no fluid reaches it in
+  // a time step, so it keeps matrix flow only until a fracture joins it, and then its
+  // whole opening comes as new volume to fill. (Opened as a fracture, its volume had to
+  // come from the compressibility of the few pores around it: measured, a suction of
+  // -240 MPa at a wall of a 21 000-disc six-cluster scene, which pulled the discs around
+  // it together and squeezed a loose disc 46 m out of place.)
+  {
+    std::vector<int> parent(lat.pores());
+    std::iota(parent.begin(), parent.end(), 0);
+    auto find = [&](int a) {
+      while (parent[a] != a) a = parent[a] = parent[parent[a]];
+      return a;
+    };
+    std::vector<char> wet_root(lat.pores(), 0);
+    for (int t = 0; t < nt; ++t)
+      if (in_crack[t]) {
+        const int a = find(lat.throat(t).a), c = find(lat.throat(t).b);
+        if (a != c) parent[a] = c;
+      }
+    for (int t = 0; t < nt; ++t) {
+      const int b = throat_bond[t];
+      if (b >= 0 && m.state[b] == BondState::kNatural) wet_root[find(lat.throat(t).a)] = 1;
+    }
+    for (int k : wet_pores) wet_root[find(k)] = 1;
+    for (int t = 0; t < nt; ++t)
+      if (in_crack[t] && !wet_root[find(lat.throat(t).a)]) in_crack[t] = 0;
   }
   // Where the crack crosses a pair: its contact point on the line between the centres.
   auto contact = [&](int t, double& x, double& y) {
@@ -518,7 +548,35 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
     return loose_cache;
   };
 
-  update_apertures(m, u, *lat, throat_bond);
+  // Pores that hold fluid from the start: point sources, perforations, open-hole walls.
+  std::vector<int> wet_pores = source_pores;
+  for (const WellRt& wr : wells) {
+    for (const ClusterRt& c : wr.clusters)
+      wet_pores.insert(wet_pores.end(), c.pores.begin(), c.pores.end());
+    if (!wr.w->cemented)
+      wet_pores.insert(wet_pores.end(), wr.wall_pores.begin(), wr.wall_pores.end());
+  }
+  // Bonds that the in-situ stress alone takes past their criterion (random strengths, the
+  // discs next to the walls, the perforation notches) fail before any fluid is pumped, at
+  // t = 0. Broken inside the first step instead, such a crack far from the wells opened
+  // voids (above) whose volume no fluid could reach in the step, and the suction of that
+  // volume (-240 MPa measured at a wall of a 21 000-disc six-cluster scene) ran the
+  // coupling away at every time step down to 3e-5 s.
+  if (m.contacts_enabled) {
+    auto sc = timer.scope("breaking");
+    const BreakStats bs = equilibrate_and_break(m, solver, u, 0.0, scene.breaking, r.events);
+    check_displacements(0.0, "in-situ breaking");
+    if (!bs.last.converged)
+      throw common::RunError(fmt::format(
+          "t = 0 s: mechanics did not converge under the in-situ stress (relative residual "
+          "{:.3g})",
+          bs.last.residual));
+    r.in_situ_breaks = bs.breaks;
+    if (bs.breaks > 0)
+      spdlog::info("{} bond(s) fail under the in-situ stress alone, before injection (t = 0)",
+                   bs.breaks);
+  }
+  update_apertures(m, u, *lat, throat_bond, wet_pores);
   fs.set_pressure(std::vector<double>(lat->pores(), 0.0));
 
   const Eigen::VectorXd f_mech = m.f_ext;  // crack pressures, if any (held constant)
@@ -570,12 +628,12 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
           // Reference: start-of-step pressures, bond states and fracture volumes, so a
           // bond broken in this step brings its whole opening as new volume to fill.
           std::swap(m.state, state_start);
-          update_apertures(m, u_start, *lat, throat_bond);
+          update_apertures(m, u_start, *lat, throat_bond, wet_pores);
           fs.set_pressure(p_start);
           for (WellRt& wr : wells)
             for (ClusterRt& c : wr.clusters) c.vfrac_ref = cluster_fracture_volume(c);
           std::swap(m.state, state_start);
-          update_apertures(m, u, *lat, throat_bond);
+          update_apertures(m, u, *lat, throat_bond, wet_pores);
           ss = fs.step(dt);
           for (WellRt& wr : wells)
             for (ClusterRt& c : wr.clusters) c.taken = cluster_inflow(wr, c, p_start, dt);
@@ -667,7 +725,7 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
       m.contacts_enabled = contacts_start;
       r.events.resize(events_start);
       u = u_start;
-      update_apertures(m, u_start, *lat, throat_bond);
+      update_apertures(m, u_start, *lat, throat_bond, wet_pores);
       fs.set_pressure(p_start);
       m.f_ext = f_mech;
       dt = std::max(min_dt, dt / 4);
@@ -676,7 +734,7 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
                    dt);
       continue;
     }
-    update_apertures(m, u, *lat, throat_bond);
+    update_apertures(m, u, *lat, throat_bond, wet_pores);
     const double err = ss.balance.relative_error();
     r.max_mass_balance_error = std::max(r.max_mass_balance_error, err);
     if (!std::isfinite(err) || err > 1e-8)

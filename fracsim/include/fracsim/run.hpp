@@ -68,6 +68,7 @@ struct RunResult {
   double max_mass_balance_error = 0;  // largest per-step relative error
   double cumulative_mass_balance_error = 0;
   long flow_steps = 0, time_step_cuts = 0, coupling_passes = 0;
+  long in_situ_breaks = 0;        // bonds the in-situ stress alone broke, before injection
   long loose_particles = 0;       // broken loose (no intact path to a held piece) at the end
   long relaxation_fallbacks = 0;  // mechanics solves the relaxation solver had to finish
   long mechanics_solves = 0;      // equilibrium solves in the coupled run
@@ -90,10 +91,11 @@ Snapshot take_snapshot(const Model& m, const Eigen::VectorXd& u, double t);
 void run_coupled(const Scene& scene, Model& m, MechanicsSolver& solver, Eigen::VectorXd& u,
                  RunResult& r, common::PhaseTimer& timer);
 // Apertures of the flow lattice from the displacements u: each broken bond's throat (and
-// each bondless pair between two cracked pores) opens with the pair's separation along its
-// line; throat_bond[t] is the bond of throat t (-1: none).
+// each bondless pair a crack crosses) opens with the pair's relative displacement normal to
+// the local crack, if the crack joins a natural fracture, a cut notch or one of wet_pores
+// (the sources); throat_bond[t] is the bond of throat t (-1: none).
 void update_apertures(const Model& m, const Eigen::VectorXd& u, FlowLattice& lat,
-                      const std::vector<int>& throat_bond);
+                      const std::vector<int>& throat_bond, const std::vector<int>& wet_pores = {});
 }  // namespace detail
 
 void write_outputs(const Scene& scene, const RunResult& r, const std::string& h5_path,
