@@ -27,24 +27,35 @@ static double pair_opening(const Model& m, int i, int j, const Eigen::VectorXd& 
 // a fracture with the pair's opening as aperture. An unbonded pair is a void between the
 // discs, not a crack: it opens as a fracture only where a crack passes, i.e. when the pair
 // separates and one of its pores is part of the crack (touches a broken bond, or is
-// reached that way through such a void, up to kVoidLayers voids deep). A straight crack
-// crosses triangles whose crossed edges are both unbonded (pairs whose gap exceeded the
-// bonding distance); without that reach the crack's flow path would stop there
-// (measured: a rigidly opened straight crack carried 1e-7 of its parallel-plate flow).
-// Elsewhere unbonded pairs carry matrix flow only, so the elastic opening of voids far
-// from cracks does not fake conductance in a tight matrix.
+// reached that way through such a void, up to kVoidLayers voids deep), and only if that
+// crack holds fluid (reaches a natural fracture, a cut notch or one of wet_pores). A
+// straight crack crosses triangles whose crossed edges are both unbonded (pairs whose gap
+// exceeded the bonding distance); without that reach the crack's flow path would stop
+// there (measured: a rigidly opened straight crack carried 1e-7 of its parallel-plate
+// flow). Elsewhere unbonded pairs carry matrix flow only, so the elastic opening of voids
+// far from cracks does not fake conductance in a tight matrix. A bond that breaks away from
+// the wet cracks (next to a wall, or where a growing fracture moves the stress) keeps its
+// own throat open but no voids: their volume could only come from the compressibility of
+// the few pores around them (measured: -240 MPa of suction at a wall of a 21 000-disc
+// six-cluster scene, which pulled the discs there together and squeezed a loose disc 46 m
+// out of place). Two stricter rules were measured and rejected on the toughness KGD scene
+// (kgd.yaml): such cracks dry altogether (matrix flow only) let the crack run away, more
+// than 50 breaks per step from t = 450 s; voids opened only next to wet cracks (not ones
+// that would join a dry crack to a wet one) held the crack at 2.1 m with p +160%.
 void update_apertures(const Model& m, const Eigen::VectorXd& u, FlowLattice& lat,
                       const std::vector<int>& throat_bond, const std::vector<int>& wet_pores) {
   constexpr int kVoidLayers = 3;
   const int nt = lat.throats();
-  std::vector<char> pore_cracked(lat.pores(), 0), void_open(nt, 0);
-  for (int t = 0; t < nt; ++t) {
+  auto broken = [&](int t) {
     const int b = throat_bond[t];
-    if (b >= 0 && m.state[b] != BondState::kIntact) {
+    return b >= 0 && m.state[b] != BondState::kIntact;
+  };
+  std::vector<char> pore_cracked(lat.pores(), 0), void_open(nt, 0);
+  for (int t = 0; t < nt; ++t)
+    if (broken(t)) {
       pore_cracked[lat.throat(t).a] = 1;
       pore_cracked[lat.throat(t).b] = 1;
     }
-  }
   for (int layer = 0; layer < kVoidLayers; ++layer) {
     std::vector<int> reached;
     for (int t = 0; t < nt; ++t) {
@@ -58,22 +69,8 @@ void update_apertures(const Model& m, const Eigen::VectorXd& u, FlowLattice& lat
     if (reached.empty()) break;
     for (int k : reached) pore_cracked[k] = 1;
   }
-  // Which throats carry the crack, then each one's aperture and length along the crack.
-  const Packing& p = m.packing();
-  std::vector<char> in_crack(nt, 0);
-  for (int t = 0; t < nt; ++t) {
-    const int b = throat_bond[t];
-    in_crack[t] = (b >= 0 && m.state[b] != BondState::kIntact) || void_open[t];
-  }
-  // Only cracks the fluid can reach are fractures: those joined through crack throats to a
-  // pore that holds fluid from the start (a source the caller names, a natural fracture or
-  // a cut notch). A bond that breaks away from them (next to a wall, or where the stress
-  // of a growing fracture moves) is a dry crack in a tight matrix: no fluid reaches it in
-  // a time step, so it keeps matrix flow only until a fracture joins it, and then its
-  // whole opening comes as new volume to fill. (Opened as a fracture, its volume had to
-  // come from the compressibility of the few pores around it: measured, a suction of
-  // -240 MPa at a wall of a 21 000-disc six-cluster scene, which pulled the discs around
-  // it together and squeezed a loose disc 46 m out of place.)
+  // Which cracks (joined through broken throats and open voids) hold fluid; the voids of
+  // the others close again.
   {
     std::vector<int> parent(lat.pores());
     std::iota(parent.begin(), parent.end(), 0);
@@ -81,20 +78,23 @@ void update_apertures(const Model& m, const Eigen::VectorXd& u, FlowLattice& lat
       while (parent[a] != a) a = parent[a] = parent[parent[a]];
       return a;
     };
-    std::vector<char> wet_root(lat.pores(), 0);
     for (int t = 0; t < nt; ++t)
-      if (in_crack[t]) {
+      if (broken(t) || void_open[t]) {
         const int a = find(lat.throat(t).a), c = find(lat.throat(t).b);
         if (a != c) parent[a] = c;
       }
-    for (int t = 0; t < nt; ++t) {
-      const int b = throat_bond[t];
-      if (b >= 0 && m.state[b] == BondState::kNatural) wet_root[find(lat.throat(t).a)] = 1;
-    }
+    std::vector<char> wet_root(lat.pores(), 0);
+    for (int t = 0; t < nt; ++t)
+      if (throat_bond[t] >= 0 && m.state[throat_bond[t]] == BondState::kNatural)
+        wet_root[find(lat.throat(t).a)] = 1;
     for (int k : wet_pores) wet_root[find(k)] = 1;
     for (int t = 0; t < nt; ++t)
-      if (in_crack[t] && !wet_root[find(lat.throat(t).a)]) in_crack[t] = 0;
+      if (void_open[t] && !wet_root[find(lat.throat(t).a)]) void_open[t] = 0;
   }
+  // Which throats carry the crack, then each one's aperture and length along the crack.
+  const Packing& p = m.packing();
+  std::vector<char> in_crack(nt, 0);
+  for (int t = 0; t < nt; ++t) in_crack[t] = broken(t) || void_open[t];
   // Where the crack crosses a pair: its contact point on the line between the centres.
   auto contact = [&](int t, double& x, double& y) {
     const Throat& th = lat.throat(t);

@@ -91,9 +91,9 @@ Snapshot take_snapshot(const Model& m, const Eigen::VectorXd& u, double t);
 void run_coupled(const Scene& scene, Model& m, MechanicsSolver& solver, Eigen::VectorXd& u,
                  RunResult& r, common::PhaseTimer& timer);
 // Apertures of the flow lattice from the displacements u: each broken bond's throat (and
-// each bondless pair a crack crosses) opens with the pair's relative displacement normal to
-// the local crack, if the crack joins a natural fracture, a cut notch or one of wet_pores
-// (the sources); throat_bond[t] is the bond of throat t (-1: none).
+// each bondless pair a crack joined to fluid crosses: one reaching a natural fracture, a cut
+// notch or one of wet_pores) opens with the pair's relative displacement normal to the local
+// crack; throat_bond[t] is the bond of throat t (-1: none).
 void update_apertures(const Model& m, const Eigen::VectorXd& u, FlowLattice& lat,
                       const std::vector<int>& throat_bond, const std::vector<int>& wet_pores = {});
 }  // namespace detail
