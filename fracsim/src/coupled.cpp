@@ -556,26 +556,6 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
     if (!wr.w->cemented)
       wet_pores.insert(wet_pores.end(), wr.wall_pores.begin(), wr.wall_pores.end());
   }
-  // Bonds that the in-situ stress alone takes past their criterion (random strengths, the
-  // discs next to the walls, the perforation notches) fail before any fluid is pumped, at
-  // t = 0. Broken inside the first step instead, such a crack far from the wells opened
-  // voids (above) whose volume no fluid could reach in the step, and the suction of that
-  // volume (-240 MPa measured at a wall of a 21 000-disc six-cluster scene) ran the
-  // coupling away at every time step down to 3e-5 s.
-  if (m.contacts_enabled) {
-    auto sc = timer.scope("breaking");
-    const BreakStats bs = equilibrate_and_break(m, solver, u, 0.0, scene.breaking, r.events);
-    check_displacements(0.0, "in-situ breaking");
-    if (!bs.last.converged)
-      throw common::RunError(fmt::format(
-          "t = 0 s: mechanics did not converge under the in-situ stress (relative residual "
-          "{:.3g})",
-          bs.last.residual));
-    r.in_situ_breaks = bs.breaks;
-    if (bs.breaks > 0)
-      spdlog::info("{} bond(s) fail under the in-situ stress alone, before injection (t = 0)",
-                   bs.breaks);
-  }
   update_apertures(m, u, *lat, throat_bond, wet_pores);
   fs.set_pressure(std::vector<double>(lat->pores(), 0.0));
 

@@ -455,7 +455,6 @@ RunResult simulate(const Scene& scene, const RunOptions& opt) {
     j["flow_steps"] = r.flow_steps;
     j["time_step_cuts"] = r.time_step_cuts;
     j["coupling_passes"] = r.coupling_passes;  // flow solve + mechanics solve pairs
-    j["in_situ_breaks"] = r.in_situ_breaks;    // before injection, at t = 0
     j["loose_particles"] = r.loose_particles;  // no fluid force: no intact path to held rock
     j["relaxation_fallbacks"] = r.relaxation_fallbacks;
     j["mechanics_solves"] = r.mechanics_solves;  // equilibrium solves of the coupled run

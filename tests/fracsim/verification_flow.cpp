@@ -338,6 +338,64 @@ TEST(FlowVerification, CrackOpenedByDisplacementsCarriesParallelPlateFlow) {
   EXPECT_LT(st.balance.relative_error(), fracpipe::tol::kMassBalance);
 }
 
+// (e3) Which cracks open their voids. The same rigidly opened crack, its bonds broken by
+// the mechanics (not pre-cut): with no pore of it holding fluid it is a dry crack (a wall
+// crack, a break away from the fracture), whose voids stay shut and only its broken
+// throats open, since the voids' volume could only come from the few pores around them
+// (measured: -240 MPa of suction ran a 21 000-disc scene away). Named as wet through one
+// of its pores, the same crack opens its voids and carries its parallel-plate flow.
+TEST(FlowVerification, OnlyCracksJoinedToFluidOpenTheirVoids) {
+  const Packing p = packing(40, 20, 5);
+  Model m(p, MechParams{});
+  Crack c;
+  c.cx = 20;
+  c.cy = 10.05;
+  c.half_length = 25;
+  c.angle = 0.0;
+  const std::vector<CrackCut> cuts = cut_bonds(p, c);
+  ASSERT_GT(cuts.size(), 30u);
+  for (const CrackCut& cut : cuts) m.state[cut.bond] = BondState::kBroken;
+  m.contacts_enabled = true;
+  const double w = 2e-4;
+  Eigen::VectorXd u = Eigen::VectorXd::Zero(m.dofs());
+  for (std::size_t i = 0; i < p.size(); ++i) u[3 * i + 1] = (p.y[i] > c.cy ? 0.5 : -0.5) * w;
+  FlowParams fp;
+  fp.permeability = 1e-21;
+  FlowLattice L(p, fp);
+  std::vector<int> throat_bond(L.throats());
+  for (int t = 0; t < L.throats(); ++t) throat_bond[t] = L.throat(t).bond;
+  auto count_open = [&](int& voids) {
+    int open = 0;
+    voids = 0;
+    for (int t = 0; t < L.throats(); ++t)
+      if (L.is_open(t)) {
+        ++open;
+        voids += throat_bond[t] < 0;
+      }
+    return open;
+  };
+  detail::update_apertures(m, u, L, throat_bond);
+  int dry_voids = 0;
+  const int dry_open = count_open(dry_voids);
+  // A pore of the crack near its middle, named as holding fluid.
+  int wet = -1;
+  for (int t = 0; t < L.throats() && wet < 0; ++t)
+    if (throat_bond[t] >= 0 && m.state[throat_bond[t]] == BondState::kBroken &&
+        std::abs(L.pore(L.throat(t).a).cx - 20) < 2)
+      wet = L.throat(t).a;
+  ASSERT_GE(wet, 0);
+  detail::update_apertures(m, u, L, throat_bond, {wet});
+  int wet_voids = 0;
+  const int wet_open = count_open(wet_voids);
+  std::printf("dry crack: %d open throats, %d of them voids; wet: %d open, %d voids\n", dry_open,
+              dry_voids, wet_open, wet_voids);
+  EXPECT_EQ(dry_voids, 0);
+  EXPECT_EQ(dry_open, static_cast<int>(cuts.size()));
+  EXPECT_GT(wet_voids, 0);  // the straight crack crosses voids (test e2: 1e-7 of the flow
+                            // without them)
+  EXPECT_EQ(wet_open - wet_voids, static_cast<int>(cuts.size()));
+}
+
 // (f) Contrast 1e12 and more: nanodarcy matrix (1e-21 m^2) with an open fracture of
 // aperture 1 mm (k_f = b^2/12 = 8e-8 m^2), injection into the fracture while it grows
 // (throats open and apertures widen every step, so the fracture-volume sink and the

@@ -68,7 +68,6 @@ struct RunResult {
   double max_mass_balance_error = 0;  // largest per-step relative error
   double cumulative_mass_balance_error = 0;
   long flow_steps = 0, time_step_cuts = 0, coupling_passes = 0;
-  long in_situ_breaks = 0;        // bonds the in-situ stress alone broke, before injection
   long loose_particles = 0;       // broken loose (no intact path to a held piece) at the end
   long relaxation_fallbacks = 0;  // mechanics solves the relaxation solver had to finish
   long mechanics_solves = 0;      // equilibrium solves in the coupled run
