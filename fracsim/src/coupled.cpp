@@ -5,12 +5,12 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
-#include <numeric>
 #include <unordered_map>
 
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
+#include "common/disjoint_sets.hpp"
 #include "common/error.hpp"
 #include "fracsim/flow_lattice.hpp"
 #include "fracsim/run.hpp"
@@ -72,24 +72,16 @@ void update_apertures(const Model& m, const Eigen::VectorXd& u, FlowLattice& lat
   // Which cracks (joined through broken throats and open voids) hold fluid; the voids of
   // the others close again.
   {
-    std::vector<int> parent(lat.pores());
-    std::iota(parent.begin(), parent.end(), 0);
-    auto find = [&](int a) {
-      while (parent[a] != a) a = parent[a] = parent[parent[a]];
-      return a;
-    };
+    common::DisjointSets cracks(lat.pores());
     for (int t = 0; t < nt; ++t)
-      if (broken(t) || void_open[t]) {
-        const int a = find(lat.throat(t).a), c = find(lat.throat(t).b);
-        if (a != c) parent[a] = c;
-      }
+      if (broken(t) || void_open[t]) cracks.join(lat.throat(t).a, lat.throat(t).b);
     std::vector<char> wet_root(lat.pores(), 0);
     for (int t = 0; t < nt; ++t)
       if (throat_bond[t] >= 0 && m.state[throat_bond[t]] == BondState::kNatural)
-        wet_root[find(lat.throat(t).a)] = 1;
-    for (int k : wet_pores) wet_root[find(k)] = 1;
+        wet_root[cracks.find(lat.throat(t).a)] = 1;
+    for (int k : wet_pores) wet_root[cracks.find(k)] = 1;
     for (int t = 0; t < nt; ++t)
-      if (void_open[t] && !wet_root[find(lat.throat(t).a)]) void_open[t] = 0;
+      if (void_open[t] && !wet_root[cracks.find(lat.throat(t).a)]) void_open[t] = 0;
   }
   // Which throats carry the crack, then each one's aperture and length along the crack.
   const Packing& p = m.packing();
@@ -516,17 +508,10 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
   long loose_count_logged = 0;
   auto loose_particles = [&]() -> const std::vector<char>& {
     const int n = m.particles();
-    std::vector<int> parent(n);
-    std::iota(parent.begin(), parent.end(), 0);
-    auto find = [&](int a) {
-      while (parent[a] != a) a = parent[a] = parent[parent[a]];
-      return a;
-    };
+    common::DisjointSets pieces(n);
     for (int b = 0; b < m.bonds(); ++b)
-      if (m.state[b] == BondState::kIntact) {
-        const int a = find(pk.bonds[b].i), c = find(pk.bonds[b].j);
-        if (a != c) parent[a] = c;
-      }
+      if (m.state[b] == BondState::kIntact) pieces.join(pk.bonds[b].i, pk.bonds[b].j);
+    auto find = [&](int i) { return pieces.find(i); };
     std::vector<int> size(n, 0);
     std::vector<char> held(n, 0);
     for (int i = 0; i < n; ++i) ++size[find(i)];

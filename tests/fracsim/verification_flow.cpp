@@ -217,6 +217,28 @@ TEST(FlowVerification, TransientDiffusionMatchesErfc) {
   EXPECT_LT(std::max(mb1, mb2), fracpipe::tol::kMassBalance);
 }
 
+// The straight crack of tests d, e2 and e3 across the 40 m x 20 m block; its rigid opening
+// w (the particles above the line moved up by w/2, those below down by w/2); the bond of
+// each throat, as the coupled run keeps it.
+Crack straight_crack() {
+  Crack c;
+  c.cx = 20;
+  c.cy = 10.05;
+  c.half_length = 25;
+  c.angle = 0.0;
+  return c;
+}
+Eigen::VectorXd rigid_opening(const Packing& p, const Crack& c, double w) {
+  Eigen::VectorXd u = Eigen::VectorXd::Zero(3 * static_cast<Eigen::Index>(p.size()));
+  for (std::size_t i = 0; i < p.size(); ++i) u[3 * i + 1] = (p.y[i] > c.cy ? 0.5 : -0.5) * w;
+  return u;
+}
+std::vector<int> throat_bonds(const FlowLattice& L) {
+  std::vector<int> b(L.throats());
+  for (int t = 0; t < L.throats(); ++t) b[t] = L.throat(t).bond;
+  return b;
+}
+
 // (d) A straight crack of fixed aperture across the sample, matrix nearly impermeable.
 // The crack's flow path is the chain of pores the crack line passes through, joined by
 // the throats of the edges it crosses: cut_bonds gives the bonded ones; the crossing
@@ -231,11 +253,7 @@ TEST(FlowVerification, CrackCarriesParallelPlateFlow) {
   FlowParams fp;
   fp.permeability = 1e-21;
   FlowLattice L(p, fp);
-  Crack c;
-  c.cx = 20;
-  c.cy = 10.05;
-  c.half_length = 25;
-  c.angle = 0.0;
+  const Crack c = straight_crack();
   const auto cuts = cut_bonds(p, c);
   std::set<int> crack;
   for (const CrackCut& cut : cuts)
@@ -280,28 +298,22 @@ TEST(FlowVerification, CrackCarriesParallelPlateFlow) {
   EXPECT_LT(std::max(mb, mbz), fracpipe::tol::kMassBalance);
 }
 
-// (e2) The same crack opened by the mechanics instead: the particles above the line moved
-// up by w/2, those below down by w/2 (a rigid opening w), and the apertures and along-crack
-// lengths derived from the displacements as the coupled run does (detail::update_apertures:
-// each broken pair's separation along its line, the crack tangent normal to the pair).
-// The lattice crack must carry the parallel-plate flow of the opening it was given.
+// (e2) The same crack opened by the mechanics instead (a rigid opening w), and the
+// apertures and along-crack lengths derived from the displacements as the coupled run does
+// (detail::update_apertures: each crack pair's relative displacement normal to the local
+// crack, its length along it). The lattice crack must carry the parallel-plate flow of the
+// opening it was given.
 TEST(FlowVerification, CrackOpenedByDisplacementsCarriesParallelPlateFlow) {
   const Packing p = packing(40, 20, 5);
   Model m(p, MechParams{});
-  Crack c;
-  c.cx = 20;
-  c.cy = 10.05;
-  c.half_length = 25;
-  c.angle = 0.0;
+  const Crack c = straight_crack();
   open_crack(m, cut_bonds(p, c));
   const double w = 2e-4;
-  Eigen::VectorXd u = Eigen::VectorXd::Zero(m.dofs());
-  for (std::size_t i = 0; i < p.size(); ++i) u[3 * i + 1] = (p.y[i] > c.cy ? 0.5 : -0.5) * w;
+  const Eigen::VectorXd u = rigid_opening(p, c, w);
   FlowParams fp;
   fp.permeability = 1e-21;
   FlowLattice L(p, fp);
-  std::vector<int> throat_bond(L.throats());
-  for (int t = 0; t < L.throats(); ++t) throat_bond[t] = L.throat(t).bond;
+  const std::vector<int> throat_bond = throat_bonds(L);
   detail::update_apertures(m, u, L, throat_bond);
   std::set<int> chain;
   double bsum = 0, bmin = 1, cos_sum = 0;
@@ -347,23 +359,17 @@ TEST(FlowVerification, CrackOpenedByDisplacementsCarriesParallelPlateFlow) {
 TEST(FlowVerification, OnlyCracksJoinedToFluidOpenTheirVoids) {
   const Packing p = packing(40, 20, 5);
   Model m(p, MechParams{});
-  Crack c;
-  c.cx = 20;
-  c.cy = 10.05;
-  c.half_length = 25;
-  c.angle = 0.0;
+  const Crack c = straight_crack();
   const std::vector<CrackCut> cuts = cut_bonds(p, c);
   ASSERT_GT(cuts.size(), 30u);
   for (const CrackCut& cut : cuts) m.state[cut.bond] = BondState::kBroken;
   m.contacts_enabled = true;
   const double w = 2e-4;
-  Eigen::VectorXd u = Eigen::VectorXd::Zero(m.dofs());
-  for (std::size_t i = 0; i < p.size(); ++i) u[3 * i + 1] = (p.y[i] > c.cy ? 0.5 : -0.5) * w;
+  const Eigen::VectorXd u = rigid_opening(p, c, w);
   FlowParams fp;
   fp.permeability = 1e-21;
   FlowLattice L(p, fp);
-  std::vector<int> throat_bond(L.throats());
-  for (int t = 0; t < L.throats(); ++t) throat_bond[t] = L.throat(t).bond;
+  const std::vector<int> throat_bond = throat_bonds(L);
   auto count_open = [&](int& voids) {
     int open = 0;
     voids = 0;
