@@ -82,15 +82,34 @@ class DirectSolver final : public MechanicsSolver {
       st.updates += apply(up, true);
       st.updates += apply(down, false);
     }
+    // Active-set passes. The energy (beams, anchors, tethers, and the penalty terms
+    // 0.5 k min(0, g)^2 of contacts and walls) is strictly convex and C1, and the solve with
+    // the current active set is its Newton step. The first passes take full steps (a crack
+    // opening usually settles in two or three); after that the step is cut by an exact
+    // line search on the energy, which cannot cycle the way full steps of penalty contacts
+    // can (one switching on pushes another off): the energy falls at every pass.
     for (int pass = 0;; ++pass) {
-      solve_rhs(m, u);
+      double alpha = 1;
+      if (pass < kFullSteps) {
+        solve_rhs(m, u);
+      } else {
+        Eigen::VectorXd trial = u;
+        solve_rhs(m, trial);
+        const Eigen::VectorXd du = trial - u;
+        alpha = line_search(m, u, du);
+        if (alpha == 1)
+          u = trial;
+        else
+          u += alpha * du;
+        ++st.line_searches;
+      }
       st.iterations = pass + 1;
       std::vector<Column> up, down;
-      // Penalty contacts can cycle (one switching on pushes another off). After
-      // kFreezeAfter passes, contacts may only switch on, which ends the loop; a contact
-      // then may carry a small tension, which the residual reports.
-      collect_switches(m, u, up, down, pass < kFreezeAfter);
-      if (up.empty() && down.empty()) break;
+      collect_switches(m, u, up, down);
+      if (up.empty() && down.empty() && alpha == 1) break;
+      // A cut step can keep flipping a contact whose gap is zero to round-off while the
+      // residual is already far below the limit.
+      if (alpha < 1 && relative_residual(m, u) < kSettledResidual) break;
       if (pass + 1 >= opt_.max_active_set_passes) {
         spdlog::warn("direct solver: active set not settled after {} passes", pass + 1);
         st.converged = false;
@@ -113,6 +132,79 @@ class DirectSolver final : public MechanicsSolver {
   }
 
  private:
+  // Exact line search along du: the alpha in (0, 1] where the energy's slope
+  //   phi'(alpha) = -r(u + alpha du) . du
+  // vanishes. phi' is continuous, increasing and piecewise linear: an affine part (beams,
+  // anchors, tethers, loads) plus k s min(0, g0 + alpha s) for every contact and wall term
+  // (g the gap, negative when touching; s its rate along du). The affine part comes from
+  // the full slope at 0 and 1 minus the penalty terms; the root is found by sweeping the
+  // terms' switch points in order.
+  double line_search(const Model& m, const Eigen::VectorXd& u, const Eigen::VectorXd& du) const {
+    struct Term {
+      double k, g0, s;
+    };
+    std::vector<Term> terms;
+    if (m.contacts_enabled)
+      for (int b = 0; b < m.bonds(); ++b)
+        if (m.state[b] != BondState::kIntact)
+          terms.push_back(
+              {m.section(b).axial_stiffness(), elongation(m, b, u), elongation(m, b, du)});
+    if (m.walls.enabled)
+      for (int w = 0; w < 4; ++w) {
+        const auto e = Model::wall_normal(w);
+        for (std::size_t k = 0; k < m.wall_candidates(w).size(); ++k) {
+          // Penetration p = d - gap0 - e.u_i: the gap is -p, its rate e.du_i.
+          const int i = m.wall_candidates(w)[k];
+          terms.push_back({m.wall_stiffness(), -m.wall_penetration(w, static_cast<int>(k), u),
+                           e[0] * du[3 * i] + e[1] * du[3 * i + 1]});
+        }
+      }
+    auto penalty = [&](double a) {
+      double c = 0;
+      for (const Term& t : terms) c += t.k * t.s * std::min(0.0, t.g0 + a * t.s);
+      return c;
+    };
+    const double d0 = -residual(m, u, nullptr).dot(du);
+    if (!(d0 < 0)) return 1;  // not a descent direction: nothing to gain along it
+    const Eigen::VectorXd u1 = u + du;
+    const double d1 = -residual(m, u1, nullptr).dot(du);
+    if (d1 <= 0) return 1;
+    const double lin0 = d0 - penalty(0), slope = (d1 - penalty(1)) - lin0;
+    // Sweep: A + alpha B is the penalty slope on the current piece.
+    double A = 0, B = 0;
+    std::vector<std::pair<double, int>> events;
+    for (std::size_t i = 0; i < terms.size(); ++i) {
+      const Term& t = terms[i];
+      const bool on0 = t.g0 < 0 || (t.g0 == 0 && t.s < 0);
+      if (on0) {
+        A += t.k * t.s * t.g0;
+        B += t.k * t.s * t.s;
+      }
+      if (t.s != 0) {
+        const double a = -t.g0 / t.s;
+        if (a > 0 && a < 1) events.emplace_back(a, static_cast<int>(i));
+      }
+    }
+    std::sort(events.begin(), events.end());
+    double lo = 0;
+    for (std::size_t e = 0; e <= events.size(); ++e) {
+      const double hi = e < events.size() ? events[e].first : 1.0;
+      const double f_hi = lin0 + hi * slope + A + hi * B;
+      if (f_hi > 0) {
+        const double f_lo = lin0 + lo * slope + A + lo * B;
+        const double a = (slope + B) > 0 ? lo - f_lo / (slope + B) : hi;
+        return std::clamp(a, lo, hi);
+      }
+      if (e == events.size()) break;
+      const Term& t = terms[events[e].second];
+      const double sign = t.s > 0 ? -1.0 : 1.0;  // an opening gap leaves, a closing one joins
+      A += sign * t.k * t.s * t.g0;
+      B += sign * t.k * t.s * t.s;
+      lo = hi;
+    }
+    return 1;
+  }
+
   void refine(const Model& m, Eigen::VectorXd& u, SolveStats& st) {
     double best = st.residual, checkpoint = st.residual;
     for (int it = 1; it <= kRefineMax; ++it) {
@@ -131,7 +223,7 @@ class DirectSolver final : public MechanicsSolver {
       u += du;
       ++st.iterations;
       std::vector<Column> up, down;
-      collect_switches(m, u, up, down, false);
+      collect_switches(m, u, up, down);
       st.updates += apply(up, true);
       st.updates += apply(down, false);
     }
@@ -268,17 +360,17 @@ class DirectSolver final : public MechanicsSolver {
     cols.push_back(col);
   }
 
-  static constexpr int kFreezeAfter = 20;
-  static constexpr double kResidualLimit = 1e-6;
+  static constexpr int kFullSteps = 8;
+  static constexpr double kResidualLimit = 1e-6, kSettledResidual = 1e-10;
   static constexpr int kRefineMax = 200, kRefineWindow = 10;
 
   void collect_switches(const Model& m, const Eigen::VectorXd& u, std::vector<Column>& up,
-                        std::vector<Column>& down, bool allow_off) {
+                        std::vector<Column>& down) {
     if (m.contacts_enabled)
       for (int b = 0; b < m.bonds(); ++b) {
         if (m.state[b] == BondState::kIntact) continue;
         const bool want = elongation(m, b, u) < 0;
-        if (want != static_cast<bool>(contact_in_[b]) && (want || allow_off)) {
+        if (want != static_cast<bool>(contact_in_[b])) {
           append_contact_column(m, b, want ? up : down);
           contact_in_[b] = want;
         }
@@ -286,7 +378,7 @@ class DirectSolver final : public MechanicsSolver {
     for (int w = 0; w < 4; ++w)
       for (std::size_t k = 0; k < wall_in_[w].size(); ++k) {
         const bool want = m.walls.enabled && m.wall_penetration(w, static_cast<int>(k), u) > 0;
-        if (want != static_cast<bool>(wall_in_[w][k]) && (want || allow_off)) {
+        if (want != static_cast<bool>(wall_in_[w][k])) {
           append_wall_column(m, w, static_cast<int>(k), want ? up : down);
           wall_in_[w][k] = want;
         }

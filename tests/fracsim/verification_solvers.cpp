@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cmath>
+#include <random>
 
 #include "fracsim/calibration.hpp"
 #include "fracsim/crack.hpp"
@@ -47,5 +49,59 @@ TEST(Solvers, DirectAndRelaxationAgreeOnPressurisedCrack) {
       sd.residual, std::chrono::duration<double>(t1 - t0).count(), sr.iterations, sr.residual,
       std::chrono::duration<double>(t2 - t1).count(), diff);
   EXPECT_LT(sd.residual, 1e-11);
+  EXPECT_LT(diff, fracpipe::tol::kSolverAgreement);
+}
+
+// A rubble zone: every bond inside a disc of radius 5 broken, so dozens of loose particles
+// are held only by unilateral contacts, pushed by the compressed walls and by random loads
+// (the fluid forces of a fracture). Full active-set steps of penalty contacts cycle on
+// such a state; the line-searched passes must settle it to round-off, with no help from
+// the relaxation solver, at the relaxation solver's equilibrium.
+TEST(Solvers, DirectSettlesRubbleHeldOnlyByContacts) {
+  PackingParams pp;
+  pp.box = Box{0, 0, 30, 30};
+  pp.r_min = 0.4;
+  pp.r_max = 0.6;
+  pp.seed = 9;
+  const Packing p = generate_packing(pp);
+  MechParams mp;
+  mp.beam_E = 3e10;
+  Model m(p, mp);
+  m.contacts_enabled = true;
+  std::vector<char> loose(p.size(), 1);
+  for (int b = 0; b < m.bonds(); ++b) {
+    const Bond& bd = p.bonds[b];
+    const double mx = 0.5 * (p.x[bd.i] + p.x[bd.j]) - 15, my = 0.5 * (p.y[bd.i] + p.y[bd.j]) - 15;
+    if (std::hypot(mx, my) < 5)
+      m.state[b] = BondState::kBroken;
+    else
+      loose[bd.i] = loose[bd.j] = 0;
+  }
+  int n_loose = 0;
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> f(-2e4, 2e4);
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (std::hypot(p.x[i] - 15, p.y[i] - 15) < 5) {
+      n_loose += loose[i];
+      m.f_ext[3 * i] += f(rng);
+      m.f_ext[3 * i + 1] += f(rng);
+    }
+  m.walls.displacement = {2e-4, 2e-4, 3e-4, 3e-4};
+  ASSERT_GT(n_loose, 20);
+
+  Eigen::VectorXd ud, ur;
+  const SolveStats sd = make_direct_solver()->solve(m, ud);
+  RelaxationOptions ro;
+  ro.tolerance = 1e-11;
+  ro.max_sweeps = 4000000;
+  const SolveStats sr = make_relaxation_solver(ro)->solve(m, ur);
+  ASSERT_TRUE(sr.converged);
+  const double diff = (ud - ur).norm() / ud.norm();
+  std::printf(
+      "%d loose particles; direct: %ld passes (%ld line-searched), residual %.2e; "
+      "relaxation: %ld sweeps; relative difference %.2e\n",
+      n_loose, sd.iterations, sd.line_searches, sd.residual, sr.iterations, diff);
+  EXPECT_TRUE(sd.converged);
+  EXPECT_LT(sd.residual, 1e-10);  // the settled limit of the line-searched passes
   EXPECT_LT(diff, fracpipe::tol::kSolverAgreement);
 }

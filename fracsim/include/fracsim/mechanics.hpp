@@ -126,6 +126,7 @@ struct SolveStats {
   long updates = 0;         // rank-k updates applied (direct)
   bool refactored = false;  // a fresh factorisation was done
   bool converged = true;
+  long line_searches = 0;  // active-set passes cut by the line search (direct)
 };
 
 class MechanicsSolver {
