@@ -82,12 +82,35 @@ class DirectSolver final : public MechanicsSolver {
       st.updates += apply(up, true);
       st.updates += apply(down, false);
     }
-    // Active-set passes. The energy (beams, anchors, tethers, and the penalty terms
-    // 0.5 k min(0, g)^2 of contacts and walls) is strictly convex and C1, and the solve with
-    // the current active set is its Newton step. The first passes take full steps (a crack
-    // opening usually settles in two or three); after that the step is cut by an exact
-    // line search on the energy, which cannot cycle the way full steps of penalty contacts
-    // can (one switching on pushes another off): the energy falls at every pass.
+    for (int attempt = 0;; ++attempt) {
+      active_set_passes(m, u, st);
+      st.residual = relative_residual(m, u);
+      // Hundreds of updates and downdates of a factor whose loose discs are held by the weak
+      // anchor alone lose accuracy (measured: residual 1e-3 with a settled active set on a
+      // rubblised block). Refactor once from the current active set and settle again.
+      if (st.residual < kResidualLimit || attempt == 1 || updates_since_factor_ == 0) break;
+      factorize(m);
+      st.refactored = true;
+    }
+    // Still above the limit (the passes ran out): iterate on the true, unilateral residual
+    // with the factor as a fixed tangent, u += K_active^-1 r(u), switching contacts as they
+    // touch or part, until the residual stalls; callers hear about a residual still above
+    // the limit.
+    if (!(st.residual < kResidualLimit)) refine(m, u, st);
+    // Passes that ran out still count as converged when the residual is below the limit.
+    st.converged = st.residual < kResidualLimit;
+    return st;
+  }
+
+ private:
+  // Active-set passes. The energy (beams, anchors, tethers, and the penalty terms
+  // 0.5 k min(0, g)^2 of contacts and walls) is strictly convex and C1, and the solve with
+  // the current active set is its Newton step. The first passes take full steps (a crack
+  // opening usually settles in two or three); after that the step is cut by an exact
+  // line search on the energy, which cannot cycle the way full steps of penalty contacts
+  // can (one switching on pushes another off): the energy falls at every pass.
+  void active_set_passes(const Model& m, Eigen::VectorXd& u, SolveStats& st) {
+    st.converged = true;
     for (int pass = 0;; ++pass) {
       double alpha = 1;
       if (pass < kFullSteps) {
@@ -103,7 +126,7 @@ class DirectSolver final : public MechanicsSolver {
           u += alpha * du;
         ++st.line_searches;
       }
-      st.iterations = pass + 1;
+      ++st.iterations;
       std::vector<Column> up, down;
       collect_switches(m, u, up, down);
       if (up.empty() && down.empty() && alpha == 1) break;
@@ -118,20 +141,8 @@ class DirectSolver final : public MechanicsSolver {
       st.updates += apply(up, true);
       st.updates += apply(down, false);
     }
-    st.residual = relative_residual(m, u);
-    // The factor is exact for its active set; a large residual means the active set is
-    // wrong (frozen cycling contacts). Then iterate on the true, unilateral residual with
-    // the factor as the (fixed) tangent: u += K_active^-1 r(u). After the freeze the active
-    // set holds every touching pair plus some in tension, so K_active is at least as stiff
-    // as the true tangent and the iteration contracts; contacts that start to touch are
-    // switched on as it goes. It stops when the residual stalls, and callers hear about a
-    // residual still above the limit.
-    if (!(st.residual < kResidualLimit)) refine(m, u, st);
-    if (!(st.residual < kResidualLimit)) st.converged = false;
-    return st;
   }
 
- private:
   // Exact line search along du: the alpha in (0, 1] where the energy's slope
   //   phi'(alpha) = -r(u + alpha du) . du
   // vanishes. phi' is continuous, increasing and piecewise linear: an affine part (beams,
