@@ -42,8 +42,9 @@ static double pair_opening(const Model& m, int i, int j, const Eigen::VectorXd& 
 // (kgd.yaml): such cracks dry altogether (matrix flow only) let the crack run away, more
 // than 50 breaks per step from t = 450 s; voids opened only next to wet cracks (not ones
 // that would join a dry crack to a wet one) held the crack at 2.1 m with p +160%.
-void update_apertures(const Model& m, const Eigen::VectorXd& u, FlowLattice& lat,
-                      const std::vector<int>& throat_bond, const std::vector<int>& wet_pores) {
+std::vector<char> update_apertures(const Model& m, const Eigen::VectorXd& u, FlowLattice& lat,
+                                   const std::vector<int>& throat_bond,
+                                   const std::vector<int>& wet_pores) {
   constexpr int kVoidLayers = 3;
   const int nt = lat.throats();
   auto broken = [&](int t) {
@@ -71,6 +72,7 @@ void update_apertures(const Model& m, const Eigen::VectorXd& u, FlowLattice& lat
   }
   // Which cracks (joined through broken throats and open voids) hold fluid; the voids of
   // the others close again.
+  std::vector<char> wet(nt, 0);
   {
     common::DisjointSets cracks(lat.pores());
     for (int t = 0; t < nt; ++t)
@@ -80,8 +82,11 @@ void update_apertures(const Model& m, const Eigen::VectorXd& u, FlowLattice& lat
       if (throat_bond[t] >= 0 && m.state[throat_bond[t]] == BondState::kNatural)
         wet_root[cracks.find(lat.throat(t).a)] = 1;
     for (int k : wet_pores) wet_root[cracks.find(k)] = 1;
-    for (int t = 0; t < nt; ++t)
-      if (void_open[t] && !wet_root[cracks.find(lat.throat(t).a)]) void_open[t] = 0;
+    for (int t = 0; t < nt; ++t) {
+      const bool joined = wet_root[cracks.find(lat.throat(t).a)];
+      if (void_open[t] && !joined) void_open[t] = 0;
+      wet[t] = joined && (broken(t) || void_open[t]);
+    }
   }
   // Which throats carry the crack, then each one's aperture and length along the crack.
   const Packing& p = m.packing();
@@ -157,6 +162,7 @@ void update_apertures(const Model& m, const Eigen::VectorXd& u, FlowLattice& lat
     if (!lat.is_open(t) || lat.aperture(t) != open) lat.set_aperture(t, open);
     lat.set_fracture_direction(t, tx, ty);
   }
+  return wet;
 }
 
 namespace {
@@ -474,18 +480,22 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
     return q;
   };
 
-  // Pieces of rock broken loose: particles whose intact bonds no longer connect them to a
-  // piece that is held (a tether or the largest piece; not a wall: walls only push, and a
-  // loose disc at the top wall was pushed 7e4 m out of a 21 000-disc run). Nothing
-  // but the weak anchor springs would resist the fluid's push on them, so a pressure
-  // difference across a loose grain would send it metres away (measured: a 21 000-disc
-  // six-cluster run reached a throat conductance of 4e38 and a singular flow matrix). A
-  // loose grain is carried by the fluid and carries no load: it takes no fluid force.
-  // Recomputed at every call (one pass over the bonds; a cache keyed by the number of
-  // breaks went stale when a rejected step was redone with other breaks).
+  // Particles touching the container (within r_max of its edge).
+  std::vector<char> at_container(m.particles(), 0);
+  {
+    const Box& bx = scene.packing.box;
+    const double gap = scene.packing.r_max;
+    for (int i = 0; i < m.particles(); ++i)
+      at_container[i] = pk.x[i] - pk.r[i] < bx.x0 + gap || pk.x[i] + pk.r[i] > bx.x1() - gap ||
+                        pk.y[i] - pk.r[i] < bx.y0 + gap || pk.y[i] + pk.r[i] > bx.y1() - gap;
+  }
+
   // A displacement larger than half the domain is no equilibrium of rock: say which
   // particle, where, how many intact bonds it keeps and whether it counts as loose.
   const double u_limit = 0.5 * std::min(scene.packing.box.width, scene.packing.box.height);
+  // A particle at the container thrown out that way is a fracture arriving there in an
+  // unstable burst (time.stop_at_boundary): the caller rolls the step back and ends the run.
+  int container_particle = -1;
   auto check_displacements = [&](double time, const char* after) {
     int worst = -1;
     double umax = 0;
@@ -493,7 +503,11 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
       const double d = std::hypot(u[3 * i], u[3 * i + 1]);
       if (!(d <= umax)) umax = d, worst = i;
     }
-    if (worst < 0 || umax <= u_limit) return;
+    if (worst < 0 || umax <= u_limit) return false;
+    if (scene.stop_at_boundary && at_container[worst] && std::isfinite(umax)) {
+      container_particle = worst;
+      return true;
+    }
     int intact = 0;
     for (int b = 0; b < m.bonds(); ++b)
       if (m.state[b] == BondState::kIntact && (pk.bonds[b].i == worst || pk.bonds[b].j == worst))
@@ -504,6 +518,15 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
         "equilibrium",
         time, after, worst, pk.x[worst], pk.y[worst], umax, intact));
   };
+  // Pieces of rock broken loose: particles whose intact bonds no longer connect them to a
+  // piece that is held (a tether or the largest piece; not a wall: walls only push, and a
+  // loose disc at the top wall was pushed 7e4 m out of a 21 000-disc run). Nothing
+  // but the weak anchor springs would resist the fluid's push on them, so a pressure
+  // difference across a loose grain would send it metres away (measured: a 21 000-disc
+  // six-cluster run reached a throat conductance of 4e38 and a singular flow matrix). A
+  // loose grain is carried by the fluid and carries no load: it takes no fluid force.
+  // Recomputed at every call (one pass over the bonds; a cache keyed by the number of
+  // breaks went stale when a rejected step was redone with other breaks).
   std::vector<char> loose_cache(m.particles(), 0);
   long loose_count_logged = 0;
   auto loose_particles = [&]() -> const std::vector<char>& {
@@ -632,7 +655,10 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
         auto sc = timer.scope("mechanics");
         apply_fluid_forces(p_mech);
         const SolveStats st = solver.solve(m, u);
-        check_displacements(t + dt, "coupling");
+        if (check_displacements(t + dt, "coupling")) {
+          reject_reason = "a particle at the container was thrown out";
+          break;
+        }
         if (!st.converged) {
           if (dt <= min_dt)
             throw common::RunError(fmt::format(
@@ -660,7 +686,11 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
         bo.max_breaks = std::min<long>(bo.max_breaks, scene.max_breaks_per_time_step + 1);
         bo.after_breaks = [&] { apply_fluid_forces(p_mech); };  // a piece may be loose now
         bs = equilibrate_and_break(m, solver, u, t + dt, bo, r.events);
-        check_displacements(t + dt, "breaking");
+        if (check_displacements(t + dt, "breaking")) {
+          rejected = true;
+          reject_reason = "a particle at the container was thrown out";
+          break;
+        }
       }
       if (static_cast<long>(r.events.size() - events_start) > scene.max_breaks_per_time_step &&
           dt > min_dt) {
@@ -693,13 +723,21 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
       update_apertures(m, u_start, *lat, throat_bond, wet_pores);
       fs.set_pressure(p_start);
       m.f_ext = f_mech;
+      if (container_particle >= 0) {
+        r.stop_reason = fmt::format(
+            "a fracture reached the container at ({:.4g}, {:.4g}) m in the step from t = {:.6g} "
+            "s (it threw the particle there out; the step was rolled back)",
+            pk.x[container_particle], pk.y[container_particle], t);
+        spdlog::info("{}: run ended (time.stop_at_boundary)", r.stop_reason);
+        break;
+      }
       dt = std::max(min_dt, dt / 4);
       ++r.time_step_cuts;
       spdlog::info("t = {:.4g} s: {}; step rejected, retried with dt = {:.3g} s", t, reject_reason,
                    dt);
       continue;
     }
-    update_apertures(m, u, *lat, throat_bond, wet_pores);
+    const std::vector<char> wet = update_apertures(m, u, *lat, throat_bond, wet_pores);
     const double err = ss.balance.relative_error();
     r.max_mass_balance_error = std::max(r.max_mass_balance_error, err);
     if (!std::isfinite(err) || err > 1e-8)
@@ -748,6 +786,28 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
                     fmt::format("t = {:.4g} s, p = {:.4g} MPa, {} bonds broken", t,
                                 r.wellbores.empty() ? 0.0 : r.wellbores[0].pressure.back() / 1e6,
                                 r.events.size()));
+    // A wet fracture at the container: the walls hold the far-field stress by imposed
+    // displacements, so a particle there cut loose from the rock is pushed into the
+    // fracture with nothing to hold it (measured on the 21 000-disc six-cluster scene: a
+    // wall disc moved 191 m). The dissertation's runs end there too.
+    if (scene.stop_at_boundary && r.events.size() > events_start) {
+      for (int th = 0; th < lat->throats() && r.stop_reason.empty(); ++th) {
+        if (!wet[th] || throat_bond[th] < 0 || m.state[throat_bond[th]] != BondState::kBroken)
+          continue;
+        const Bond& bd = m.packing().bonds[throat_bond[th]];
+        for (int i : {bd.i, bd.j})
+          if (at_container[i]) {
+            r.stop_reason = fmt::format(
+                "a fracture reached the container at ({:.4g}, {:.4g}) m at t = {:.6g} s",
+                m.packing().x[i], m.packing().y[i], t);
+            break;
+          }
+      }
+      if (!r.stop_reason.empty()) {
+        spdlog::info("{}: run ended (time.stop_at_boundary)", r.stop_reason);
+        break;
+      }
+    }
   }
   progress.finish();
   r.flow_steps = step;

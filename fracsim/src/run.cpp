@@ -3,7 +3,9 @@
 #include <array>
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <map>
+#include <queue>
 
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
@@ -157,71 +159,76 @@ Snapshot detail::take_snapshot(const Model& m, const Eigen::VectorXd& u, double 
 namespace {
 
 // Per source (injection point or perforation cluster): the broken and pre-cut bonds
-// connected to it (through shared particles; the perforation notch is part of its fracture),
-// their extent along the principal axis, largest aperture and the deviation of that axis from
-// S_Hmax (y). broken_bonds counts only bonds broken by the run.
+// that are nearer to it than to any other source along the crack network (the perforation
+// notch is part of its fracture), their extent along the principal axis, largest aperture and the
+// deviation of that axis from S_Hmax (y). broken_bonds counts only bonds broken by the run.
 nlohmann::json fracture_summary(const Scene& scene, const RunResult& r, const Model& m,
                                 const Eigen::VectorXd& u) {
   nlohmann::json out = nlohmann::json::array();
   const Packing& p = r.packing;
-  const int n = m.particles();
-  // Union-find over particles joined by broken bonds.
-  std::vector<int> parent(n);
-  for (int i = 0; i < n; ++i) parent[i] = i;
-  auto find = [&](int i) {
-    while (parent[i] != i) i = parent[i] = parent[parent[i]];
-    return i;
-  };
-  // Broken bonds and pre-cut ones (perforation notches) join particles.
+  // The cracked bonds (broken, and pre-cut ones such as perforation notches) form a graph:
+  // two are joined when their midpoints lie within 3 r_max (a crack runs between particles,
+  // so consecutive cracked bonds need not share a particle; those that do are that close).
+  std::vector<int> cracked;
   for (int b = 0; b < m.bonds(); ++b)
-    if (m.state[b] != BondState::kIntact) parent[find(p.bonds[b].i)] = find(p.bonds[b].j);
-  // So do cracked bonds whose midpoints lie within 3 r_max of each other: a crack runs
-  // between particles, so its consecutive bonds need not share a particle (a path through
-  // shared particles alone found a quarter of a fracture's length).
-  {
-    const double h = 3 * scene.packing.r_max;
-    std::map<std::pair<long, long>, std::vector<int>> cells;
-    auto mid = [&](int b) {
-      const Bond& bd = p.bonds[b];
-      return std::array<double, 2>{0.5 * (p.x[bd.i] + p.x[bd.j]), 0.5 * (p.y[bd.i] + p.y[bd.j])};
-    };
-    for (int b = 0; b < m.bonds(); ++b)
-      if (m.state[b] != BondState::kIntact) {
-        const auto c = mid(b);
-        cells[{std::lround(std::floor(c[0] / h)), std::lround(std::floor(c[1] / h))}].push_back(b);
+    if (m.state[b] != BondState::kIntact) cracked.push_back(b);
+  const std::size_t nc = cracked.size();
+  std::vector<std::array<double, 2>> mid(nc);
+  for (std::size_t q = 0; q < nc; ++q) {
+    const Bond& bd = p.bonds[cracked[q]];
+    mid[q] = {0.5 * (p.x[bd.i] + p.x[bd.j]), 0.5 * (p.y[bd.i] + p.y[bd.j])};
+  }
+  const double h = 3 * scene.packing.r_max;
+  std::map<std::pair<long, long>, std::vector<int>> cells;
+  auto cell_of = [&](const std::array<double, 2>& c) {
+    return std::pair<long, long>{std::lround(std::floor(c[0] / h)),
+                                 std::lround(std::floor(c[1] / h))};
+  };
+  for (std::size_t q = 0; q < nc; ++q) cells[cell_of(mid[q])].push_back(static_cast<int>(q));
+  // Each cracked bond belongs to the source nearest to it along that graph (multi-source
+  // Dijkstra, path length through the midpoints, seeded by the bonds within 4 r_max of each
+  // source). Fractures of two clusters that have joined are so split where their paths
+  // from the clusters meet, instead of both clusters reporting the joined whole.
+  std::vector<double> dist(nc, std::numeric_limits<double>::infinity());
+  std::vector<int> owner(nc, -1);
+  using Item = std::pair<double, int>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<>> queue;
+  for (std::size_t k = 0; k < r.sources.size(); ++k)
+    for (std::size_t q = 0; q < nc; ++q) {
+      const double d = std::hypot(mid[q][0] - r.sources[k].x, mid[q][1] - r.sources[k].y);
+      if (d < 4 * scene.packing.r_max && d < dist[q]) {
+        dist[q] = d;
+        owner[q] = static_cast<int>(k);
+        queue.emplace(d, static_cast<int>(q));
       }
-    for (const auto& [key, list] : cells)
-      for (int b : list) {
-        const auto c = mid(b);
-        for (long dx = -1; dx <= 1; ++dx)
-          for (long dy = -1; dy <= 1; ++dy) {
-            auto it = cells.find({key.first + dx, key.second + dy});
-            if (it == cells.end()) continue;
-            for (int o : it->second) {
-              const auto d = mid(o);
-              if (std::hypot(d[0] - c[0], d[1] - c[1]) <= h)
-                parent[find(p.bonds[b].i)] = find(p.bonds[o].i);
-            }
-          }
+    }
+  while (!queue.empty()) {
+    const auto [d, q] = queue.top();
+    queue.pop();
+    if (d > dist[q]) continue;
+    const auto key = cell_of(mid[q]);
+    for (long dx = -1; dx <= 1; ++dx)
+      for (long dy = -1; dy <= 1; ++dy) {
+        auto it = cells.find({key.first + dx, key.second + dy});
+        if (it == cells.end()) continue;
+        for (int o : it->second) {
+          const double step = std::hypot(mid[o][0] - mid[q][0], mid[o][1] - mid[q][1]);
+          if (step > h || d + step >= dist[o]) continue;
+          dist[o] = d + step;
+          owner[o] = owner[q];
+          queue.emplace(dist[o], o);
+        }
       }
   }
   for (std::size_t k = 0; k < r.sources.size(); ++k) {
     const FractureSource& inj = r.sources[k];
-    // Broken bonds within 2 r_max of the source seed the cluster.
-    std::vector<int> roots;
-    for (int b = 0; b < m.bonds(); ++b) {
-      if (m.state[b] == BondState::kIntact) continue;
-      const Bond& bd = p.bonds[b];
-      const double mx = 0.5 * (p.x[bd.i] + p.x[bd.j]), my = 0.5 * (p.y[bd.i] + p.y[bd.j]);
-      if (std::hypot(mx - inj.x, my - inj.y) < 4 * scene.packing.r_max) roots.push_back(find(bd.i));
-    }
     std::vector<double> xs, ys;
     double max_ap = 0;
     long broken = 0;
-    for (int b = 0; b < m.bonds(); ++b) {
-      if (m.state[b] == BondState::kIntact) continue;
+    for (std::size_t q = 0; q < nc; ++q) {
+      if (owner[q] != static_cast<int>(k)) continue;
+      const int b = cracked[q];
       const Bond& bd = p.bonds[b];
-      if (std::find(roots.begin(), roots.end(), find(bd.i)) == roots.end()) continue;
       broken += m.state[b] == BondState::kBroken;
       xs.push_back(0.5 * (p.x[bd.i] + p.x[bd.j]));
       ys.push_back(0.5 * (p.y[bd.i] + p.y[bd.j]));
@@ -460,6 +467,7 @@ RunResult simulate(const Scene& scene, const RunOptions& opt) {
     j["mechanics_solves"] = r.mechanics_solves;  // equilibrium solves of the coupled run
     j["mechanics_passes"] = r.mechanics_passes;  // their factor solves
     j["end_time_s"] = r.end_time;
+    j["stop_reason"] = r.stop_reason.empty() ? "end of the scene's time" : r.stop_reason;
   }
   j["fractures"] = fracture_summary(scene, r, m, u);
   nlohmann::json cracks = nlohmann::json::array();

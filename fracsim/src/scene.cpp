@@ -248,6 +248,9 @@ const common::Schema& scene_schema() {
     auto& tb = s.integer("time.max_breaks_per_step", 50,
                          "Cut the time step when more bonds break in one step.");
     tb.min = 1;
+    s.boolean("time.stop_at_boundary", true,
+              "End the run when a fracture joined to the fluid reaches a particle touching the "
+              "container: the walls stand for the far field, which a fracture cannot cut.");
 
     s.section("output", "What result.h5 holds.");
     auto& se = s.integer("output.snapshot_every", 1, "Snapshot every k load steps (0: none).");
@@ -455,6 +458,7 @@ Scene from_config(const common::Config& c) {
   s.time_step = c.quantity("time.step");
   s.max_time_step = c.quantity("time.max_step");
   s.max_breaks_per_time_step = static_cast<int>(c.integer("time.max_breaks_per_step"));
+  s.stop_at_boundary = c.boolean("time.stop_at_boundary");
   s.load_steps = static_cast<int>(c.integer("load.steps"));
   s.snapshot_every = static_cast<int>(c.integer("output.snapshot_every"));
   return s;

@@ -228,3 +228,53 @@ TEST(Wells, SameSceneSameBits) {
   ASSERT_EQ(a.wellbores.at(0).pressure, b.wellbores.at(0).pressure);
   ASSERT_EQ(a.events.size(), b.events.size());
 }
+
+// A fracture that reaches the container ends the run there (time.stop_at_boundary, on by
+// default): the walls hold the far-field stress by imposed displacements, and a wall disc
+// cut loose would be pushed into the fracture with nothing to stop it (measured on the
+// 21 000-disc six-cluster scene: 191 m). The run must end early, say why, and be sound up
+// to there; with the key off the same scene runs to its end time.
+TEST(Wells, FractureAtTheContainerEndsTheRun) {
+  const std::string scene =
+      "seed: 3\n"
+      "domain: {width: 4 m, height: 4 m, thickness: 1 m}\n"
+      "particles: {r_min: 0.08 m, r_max: 0.12 m}\n"
+      "rock: {youngs_modulus: 40 GPa, poisson_ratio: 0.2, permeability: 100 nD, porosity: 0.1,\n"
+      "       critical_strain: {mean: 3.0e-4, sd: 3.0e-5},\n"
+      "       critical_rotation: {mean: 0.005 rad, sd: 0.0005 rad}}\n"
+      "stress: {s_hmin: 5 MPa, s_hmax: 8 MPa}\n"
+      "fluid: {viscosity: 10 cP}\n"
+      "flow: {residual_aperture: 10 um}\n"
+      "wells:\n"
+      "  - name: W\n"
+      "    from: [0.5 m, 1 m]\n"
+      "    to: [3.5 m, 1 m]\n"
+      "    completion: cemented\n"
+      "    perforation_length: 0.6 m\n"
+      "    clusters:\n"
+      "      - {at: [2 m, 1 m]}\n"
+      "    stages:\n"
+      "      - {start: 0 s, end: 60 s, rate: 1.0e-4 m^3/s}\n"
+      "output: {snapshot_every: 0}\n";
+  const RunResult r =
+      run_text(scene + "time: {end: 60 s, step: 0.1 s, max_step: 1 s}\n", "wall.yaml");
+  expect_sound(r, "fracture at the container");
+  EXPECT_LT(r.end_time, 60.0);
+  EXPECT_NE(r.stop_reason.find("reached the container"), std::string::npos) << r.stop_reason;
+  // Some broken bond touches the container (within r_max of an edge, as the rule says).
+  bool at_edge = false;
+  for (std::size_t b = 0; b < r.bond_state.size(); ++b) {
+    if (r.bond_state[b] != BondState::kBroken) continue;
+    for (int i : {r.packing.bonds[b].i, r.packing.bonds[b].j}) {
+      const double x = r.packing.x[i], y = r.packing.y[i], rr = r.packing.r[i];
+      at_edge |= x - rr < 0.12 || x + rr > 3.88 || y - rr < 0.12 || y + rr > 3.88;
+    }
+  }
+  EXPECT_TRUE(at_edge);
+  const RunResult on =
+      run_text(scene + "time: {end: 60 s, step: 0.1 s, max_step: 1 s, stop_at_boundary: false}\n",
+               "wall_on.yaml");
+  expect_sound(on, "fracture at the container, run on");
+  EXPECT_DOUBLE_EQ(on.end_time, 60.0);
+  EXPECT_TRUE(on.stop_reason.empty());
+}

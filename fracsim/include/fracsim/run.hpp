@@ -73,6 +73,7 @@ struct RunResult {
   long mechanics_solves = 0;      // equilibrium solves in the coupled run
   long mechanics_passes = 0;      // their factor solves (active-set passes and refinements)
   double end_time = 0;
+  std::string stop_reason;  // why the run ended before the scene's end time ("" if it did not)
   double final_residual = 0;
 };
 
@@ -92,9 +93,11 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& solver, Eigen::V
 // Apertures of the flow lattice from the displacements u: each broken bond's throat (and
 // each bondless pair a crack joined to fluid crosses: one reaching a natural fracture, a cut
 // notch or one of wet_pores) opens with the pair's relative displacement normal to the local
-// crack; throat_bond[t] is the bond of throat t (-1: none).
-void update_apertures(const Model& m, const Eigen::VectorXd& u, FlowLattice& lat,
-                      const std::vector<int>& throat_bond, const std::vector<int>& wet_pores = {});
+// crack; throat_bond[t] is the bond of throat t (-1: none). Returns per throat whether it is
+// part of a crack joined to fluid (a broken throat or an open void of such a crack).
+std::vector<char> update_apertures(const Model& m, const Eigen::VectorXd& u, FlowLattice& lat,
+                                   const std::vector<int>& throat_bond,
+                                   const std::vector<int>& wet_pores = {});
 }  // namespace detail
 
 void write_outputs(const Scene& scene, const RunResult& r, const std::string& h5_path,
