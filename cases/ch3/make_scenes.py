@@ -53,7 +53,10 @@ def scene(name, doc, wells, ratio=0.9, viscosity=10, modulus=40, strain=3.0e-4, 
         lines.append("    stages:")
         for a, b in w.get("stages", [(0, end)]):
             lines.append(f"      - {{start: {a:g} s, end: {b:g} s, rate: 50 bbl/min}}")
-    lines += [f"time: {{end: {end:g} s, step: 0.5 s, max_step: 5 s}}",
+    # At full resolution the runs end when a fracture reaches the container, as the seed's
+    # do (and because a wall disc cut loose there is pushed out: 191 m at 21 000 discs).
+    stop = ", stop_at_boundary: true" if res == "full" else ""
+    lines += [f"time: {{end: {end:g} s, step: 0.5 s, max_step: 5 s{stop}}}",
               "output: {snapshot_every: 10}", ""]
     os.makedirs(os.path.join(HERE, res), exist_ok=True)
     with open(os.path.join(HERE, res, name + ".yaml"), "w") as f:

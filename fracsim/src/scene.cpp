@@ -248,9 +248,10 @@ const common::Schema& scene_schema() {
     auto& tb = s.integer("time.max_breaks_per_step", 50,
                          "Cut the time step when more bonds break in one step.");
     tb.min = 1;
-    s.boolean("time.stop_at_boundary", true,
+    s.boolean("time.stop_at_boundary", false,
               "End the run when a fracture joined to the fluid reaches a particle touching the "
-              "container: the walls stand for the far field, which a fracture cannot cut.");
+              "container, or throws one out (the seed's runs end at the boundary; the walls "
+              "hold the far field by imposed displacements, which a fracture cannot cut).");
 
     s.section("output", "What result.h5 holds.");
     auto& se = s.integer("output.snapshot_every", 1, "Snapshot every k load steps (0: none).");

@@ -229,11 +229,11 @@ TEST(Wells, SameSceneSameBits) {
   ASSERT_EQ(a.events.size(), b.events.size());
 }
 
-// A fracture that reaches the container ends the run there (time.stop_at_boundary, on by
-// default): the walls hold the far-field stress by imposed displacements, and a wall disc
-// cut loose would be pushed into the fracture with nothing to stop it (measured on the
-// 21 000-disc six-cluster scene: 191 m). The run must end early, say why, and be sound up
-// to there; with the key off the same scene runs to its end time.
+// A fracture that reaches the container ends the run there when the scene asks
+// (time.stop_at_boundary): the run must end early, say why, and be sound up to there. The
+// walls hold the far-field stress by imposed displacements, and on the 21 000-disc
+// six-cluster scene a wall disc cut loose was pushed 191 m into the fracture. With the key
+// off (the default) this small scene runs on to its end time.
 TEST(Wells, FractureAtTheContainerEndsTheRun) {
   const std::string scene =
       "seed: 3\n"
@@ -257,7 +257,8 @@ TEST(Wells, FractureAtTheContainerEndsTheRun) {
       "      - {start: 0 s, end: 60 s, rate: 1.0e-4 m^3/s}\n"
       "output: {snapshot_every: 0}\n";
   const RunResult r =
-      run_text(scene + "time: {end: 60 s, step: 0.1 s, max_step: 1 s}\n", "wall.yaml");
+      run_text(scene + "time: {end: 60 s, step: 0.1 s, max_step: 1 s, stop_at_boundary: true}\n",
+               "wall.yaml");
   expect_sound(r, "fracture at the container");
   EXPECT_LT(r.end_time, 60.0);
   EXPECT_NE(r.stop_reason.find("reached the container"), std::string::npos) << r.stop_reason;
@@ -272,8 +273,7 @@ TEST(Wells, FractureAtTheContainerEndsTheRun) {
   }
   EXPECT_TRUE(at_edge);
   const RunResult on =
-      run_text(scene + "time: {end: 60 s, step: 0.1 s, max_step: 1 s, stop_at_boundary: false}\n",
-               "wall_on.yaml");
+      run_text(scene + "time: {end: 60 s, step: 0.1 s, max_step: 1 s}\n", "wall_on.yaml");
   expect_sound(on, "fracture at the container, run on");
   EXPECT_DOUBLE_EQ(on.end_time, 60.0);
   EXPECT_TRUE(on.stop_reason.empty());

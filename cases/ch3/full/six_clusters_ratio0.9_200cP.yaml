@@ -29,5 +29,5 @@ wells:
       - {at: [175 ft, 100 ft], stage: 0}
     stages:
       - {start: 0 s, end: 180 s, rate: 50 bbl/min}
-time: {end: 180 s, step: 0.5 s, max_step: 5 s}
+time: {end: 180 s, step: 0.5 s, max_step: 5 s, stop_at_boundary: true}
 output: {snapshot_every: 10}

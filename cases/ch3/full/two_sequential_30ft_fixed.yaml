@@ -26,5 +26,5 @@ wells:
     stages:
       - {start: 0 s, end: 120 s, rate: 50 bbl/min}
       - {start: 150 s, end: 270 s, rate: 50 bbl/min}
-time: {end: 270 s, step: 0.5 s, max_step: 5 s}
+time: {end: 270 s, step: 0.5 s, max_step: 5 s, stop_at_boundary: true}
 output: {snapshot_every: 10}

@@ -73,7 +73,7 @@ struct Scene {
   bool has_flow() const { return !injections.empty() || !wells.empty(); }
   double end_time = 60, time_step = 1, max_time_step = 10;
   int max_breaks_per_time_step = 50;
-  bool stop_at_boundary = true;  // end the run when a wet fracture reaches the container
+  bool stop_at_boundary = false;  // end the run when a wet fracture reaches the container
   int coupling_max_iterations = 30;
   double coupling_tolerance = 1e-4, coupling_relaxation = 0.5;
   bool coupling_aitken = true;
