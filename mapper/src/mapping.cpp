@@ -4,10 +4,10 @@
 #include <cmath>
 #include <limits>
 #include <map>
-#include <numeric>
 
 #include <fmt/format.h>
 
+#include "common/disjoint_sets.hpp"
 #include "common/error.hpp"
 
 namespace mapper {
@@ -317,11 +317,9 @@ MapResult map_zigzag(const std::vector<Segment>& segments, const GridSpec& g, co
 std::vector<Segment> planar_equivalent(const std::vector<Segment>& segments, const GridSpec& g) {
   check_inside(segments, g);
   const std::size_t n = segments.size();
-  std::vector<std::size_t> parent(n);
-  std::iota(parent.begin(), parent.end(), 0);
+  common::DisjointSets sets(static_cast<int>(n));
   auto find = [&](std::size_t a) {
-    while (parent[a] != a) a = parent[a] = parent[parent[a]];
-    return a;
+    return static_cast<std::size_t>(sets.find(static_cast<int>(a)));
   };
   std::map<int, std::size_t> owner;  // column -> a segment in it
   std::vector<std::vector<Piece>> pieces(n);
@@ -333,7 +331,7 @@ std::vector<Segment> planar_equivalent(const std::vector<Segment>& segments, con
       if (it == owner.end())
         owner[c] = s;
       else
-        parent[find(s)] = find(it->second);
+        sets.join(static_cast<int>(s), static_cast<int>(it->second));
     }
   }
   for (std::size_t s = 0; s < n; ++s)
@@ -343,7 +341,7 @@ std::vector<Segment> planar_equivalent(const std::vector<Segment>& segments, con
           const int i = p.i + di, j = p.j + dj;
           if (i < 0 || j < 0 || i >= g.nx || j >= g.ny) continue;
           auto it = owner.find(i + g.nx * j);
-          if (it != owner.end()) parent[find(s)] = find(it->second);
+          if (it != owner.end()) sets.join(static_cast<int>(s), static_cast<int>(it->second));
         }
   std::map<std::size_t, std::vector<std::size_t>> groups;
   for (std::size_t s = 0; s < n; ++s) groups[find(s)].push_back(s);
