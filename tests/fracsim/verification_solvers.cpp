@@ -12,16 +12,26 @@
 
 using namespace fracsim;
 
-TEST(Solvers, DirectAndRelaxationAgreeOnPressurisedCrack) {
+namespace {
+// A 30 m x 30 m block of discs 0.4-0.6 m and its model (beam modulus 30 GPa).
+Packing block(std::uint64_t seed) {
   PackingParams pp;
   pp.box = Box{0, 0, 30, 30};
   pp.r_min = 0.4;
   pp.r_max = 0.6;
-  pp.seed = 5;
-  const Packing p = generate_packing(pp);
+  pp.seed = seed;
+  return generate_packing(pp);
+}
+Model block_model(const Packing& p) {
   MechParams mp;
   mp.beam_E = 3e10;
-  Model m(p, mp);
+  return Model(p, mp);
+}
+}  // namespace
+
+TEST(Solvers, DirectAndRelaxationAgreeOnPressurisedCrack) {
+  const Packing p = block(5);
+  Model m = block_model(p);
   Crack c;
   c.cx = 15;
   c.cy = 15;
@@ -58,15 +68,8 @@ TEST(Solvers, DirectAndRelaxationAgreeOnPressurisedCrack) {
 // such a state; the line-searched passes must settle it to round-off, with no help from
 // the relaxation solver, at the relaxation solver's equilibrium.
 TEST(Solvers, DirectSettlesRubbleHeldOnlyByContacts) {
-  PackingParams pp;
-  pp.box = Box{0, 0, 30, 30};
-  pp.r_min = 0.4;
-  pp.r_max = 0.6;
-  pp.seed = 9;
-  const Packing p = generate_packing(pp);
-  MechParams mp;
-  mp.beam_E = 3e10;
-  Model m(p, mp);
+  const Packing p = block(9);
+  Model m = block_model(p);
   m.contacts_enabled = true;
   std::vector<char> loose(p.size(), 1);
   for (int b = 0; b < m.bonds(); ++b) {
@@ -102,6 +105,7 @@ TEST(Solvers, DirectSettlesRubbleHeldOnlyByContacts) {
       "relaxation: %ld sweeps; relative difference %.2e\n",
       n_loose, sd.iterations, sd.line_searches, sd.residual, sr.iterations, diff);
   EXPECT_TRUE(sd.converged);
-  EXPECT_LT(sd.residual, 1e-10);  // the settled limit of the line-searched passes
+  EXPECT_GT(sd.line_searches, 0);  // the state is hard enough to need the line search
+  EXPECT_LT(sd.residual, 1e-10);   // the settled limit of the line-searched passes
   EXPECT_LT(diff, fracpipe::tol::kSolverAgreement);
 }
