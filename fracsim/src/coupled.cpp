@@ -12,6 +12,7 @@
 
 #include "common/disjoint_sets.hpp"
 #include "common/error.hpp"
+#include "fracsim/coupling.hpp"
 #include "fracsim/flow_lattice.hpp"
 #include "fracsim/run.hpp"
 
@@ -573,6 +574,7 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
   long step = 0;
   double injected_total = 0, stored_total = 0, fracture_total = 0, leaked_total = 0;
   common::Progress progress("time step", -1);
+  FixedPointAccelerator accel(scene.coupling_acceleration, scene.coupling_relaxation);
   while (t < scene.end_time * (1 - 1e-12)) {
     if (switch_stages(t)) dt = std::min(dt, scene.time_step);  // start a stage gently
     dt = std::min(dt, next_event(t) - t);
@@ -607,8 +609,11 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
       }
     };
     for (int round = 0;; ++round) {
-      double change = 0, omega = scene.coupling_relaxation;
-      std::vector<double> res_prev;
+      double change = 0;
+      // Each round (after breaks) is a new fixed point: the history of the last one misleads
+      // (measured, benchmarks section 4: keeping it left 9 steps unconverged where none
+      // were, and a run lost its equilibrium when kept across steps).
+      accel.reset();
       for (int it = 0; it < scene.coupling_max_iterations; ++it) {
         ++passes;
         {
@@ -633,25 +638,9 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
           den += p_new[k] * p_new[k];
         }
         change = den > 0 ? std::sqrt(num / den) : std::sqrt(num);
-        // Fixed-point residual r = p_flow(p_mech) - p_mech. First pass: take the flow's
-        // pressure; then under-relax, with Aitken's dynamic factor (Irons and Tuck 1969;
-        // Kuettler and Wall 2008) from the last two residuals when asked.
-        std::vector<double> res(p_new.size());
-        for (std::size_t k = 0; k < p_new.size(); ++k) res[k] = p_new[k] - p_mech[k];
-        double w = it == 0 ? 1.0 : scene.coupling_relaxation;
-        if (scene.coupling_aitken && it >= 2) {
-          double rd = 0, dd = 0;
-          for (std::size_t k = 0; k < res.size(); ++k) {
-            const double d = res[k] - res_prev[k];
-            rd += res_prev[k] * d;
-            dd += d * d;
-          }
-          if (dd > 0) w = std::clamp(-omega * rd / dd, 0.02, 1.0);
-        }
-        omega = w;
-        res_prev.swap(res);
-        for (std::size_t k = 0; k < p_new.size(); ++k)
-          p_mech[k] = w * p_new[k] + (1 - w) * p_mech[k];
+        // Fixed point p_mech = F(p_mech): the next pressure for the mechanics from the
+        // flow's answer and the step's history (flow.coupling.acceleration).
+        accel.next(p_mech, p_new);
         auto sc = timer.scope("mechanics");
         apply_fluid_forces(p_mech);
         const SolveStats st = solver.solve(m, u);

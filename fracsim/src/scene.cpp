@@ -182,9 +182,10 @@ const common::Schema& scene_schema() {
     cr.min = 0;
     cr.min_exclusive = true;
     cr.max = 1;
-    s.choice("flow.coupling.acceleration", {"aitken", "none"}, "aitken",
-             "aitken: dynamic under-relaxation from the last two iterations; none: the fixed "
-             "flow.coupling.relaxation.");
+    s.choice("flow.coupling.acceleration", {"iqn-ils", "aitken", "none"}, "iqn-ils",
+             "iqn-ils: interface quasi-Newton from all iterations of the step (least "
+             "squares); aitken: dynamic under-relaxation from the last two iterations; none: "
+             "the fixed flow.coupling.relaxation.");
     s.list("injection", "Point sources (seed ch. 4): fluid injected into the pore at a point.");
     s.vector("injection[].at", kLength, 2, std::nullopt, "Where [x, y].").required = true;
     auto& rate = s.quantity("injection[].rate", common::dim::kRate, std::nullopt,
@@ -454,7 +455,7 @@ Scene from_config(const common::Config& c) {
   s.coupling_max_iterations = static_cast<int>(c.integer("flow.coupling.max_iterations"));
   s.coupling_tolerance = c.number("flow.coupling.tolerance");
   s.coupling_relaxation = c.number("flow.coupling.relaxation");
-  s.coupling_aitken = c.string("flow.coupling.acceleration") == "aitken";
+  s.coupling_acceleration = parse_coupling_acceleration(c.string("flow.coupling.acceleration"));
   s.end_time = c.quantity("time.end");
   s.time_step = c.quantity("time.step");
   s.max_time_step = c.quantity("time.max_step");

@@ -4,6 +4,8 @@
 #include <string>
 #include <vector>
 
+#include "fracsim/coupling.hpp"
+
 #include "common/config.hpp"
 #include "fracsim/crack.hpp"
 #include "fracsim/mechanics.hpp"
@@ -76,7 +78,7 @@ struct Scene {
   bool stop_at_boundary = false;  // end the run when a wet fracture reaches the container
   int coupling_max_iterations = 30;
   double coupling_tolerance = 1e-4, coupling_relaxation = 0.5;
-  bool coupling_aitken = true;
+  CouplingAcceleration coupling_acceleration = CouplingAcceleration::kIqnIls;
   int load_steps = 1;
   int snapshot_every = 1;
 };

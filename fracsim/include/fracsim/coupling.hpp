@@ -1,0 +1,47 @@
+#pragma once
+// Acceleration of the flow-mechanics fixed point within a time step (seed 2.4.5, DESIGN
+// 3.4). The coupled step is x = F(x): x the pore pressures handed to the mechanics, F(x)
+// the flow's pressures once the particles have moved under x and changed the fracture
+// volumes. Plain iteration of F diverges once a crack opens (the fracture volume answers a
+// pressure change far more strongly than the fluid's compressibility), so each new
+// iterate is built from the history of the current step.
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+
+namespace fracsim {
+
+enum class CouplingAcceleration {
+  kNone,    // x <- w F(x) + (1 - w) x with the fixed factor w
+  kAitken,  // w from the last two residuals (Irons and Tuck 1969; Kuettler and Wall 2008)
+  kIqnIls,  // interface quasi-Newton, inverse Jacobian by least squares (Degroote,
+            // Bathe and Vierendeels 2009), from all residuals of the step
+};
+
+CouplingAcceleration parse_coupling_acceleration(const std::string& name);
+
+class FixedPointAccelerator {
+ public:
+  FixedPointAccelerator(CouplingAcceleration method, double relaxation, int max_columns = 30);
+  // Forget the history: the next call is the first iteration of a new fixed point.
+  void reset();
+  // `x` was the input of F and `fx` = F(x); `x` becomes the next iterate. The first
+  // iteration takes `fx` as it is.
+  void next(std::vector<double>& x, const std::vector<double>& fx);
+  // Columns of the quasi-Newton history in use after the last call (0 for the others).
+  int columns() const { return columns_used_; }
+  // Times the quasi-Newton step was not finite or not a descent and a relaxed step was
+  // taken instead.
+  long fallbacks() const { return fallbacks_; }
+
+ private:
+  CouplingAcceleration method_;
+  double relaxation_, omega_;
+  int max_columns_, iteration_ = 0, columns_used_ = 0;
+  long fallbacks_ = 0;
+  Eigen::VectorXd r_prev_, fx_prev_;
+  std::vector<Eigen::VectorXd> dr_, dfx_;  // newest last
+};
+
+}  // namespace fracsim
