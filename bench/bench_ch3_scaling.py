@@ -40,6 +40,8 @@ def main():
         name = f"scale{s:g}"
         scene = re.sub(r"particles: \{r_min: [0-9.]+ ft, r_max: [0-9.]+ ft\}",
                        f"particles: {{r_min: {0.4 * s:g} ft, r_max: {0.6 * s:g} ft}}", text)
+        # A well along the bottom row (y = r_max, cases/ch3/make_scenes.py) follows the row.
+        scene = re.sub(r", 0\.6 ft\]", f", {0.6 * s:g} ft]", scene)
         path = os.path.join(a.out, name + ".yaml")
         with open(path, "w") as f:
             f.write(scene)

@@ -64,7 +64,11 @@ def scene(name, doc, wells, ratio=0.9, viscosity=10, modulus=40, strain=3.0e-4, 
 
 
 def all_scenes(res):
-    bottom = 20
+    # "The horizontal wellbore is located at the bottom of the domain" (seed 3.1.1, 3.1.3):
+    # the well's line runs along the bottom row of discs, the wall is its symmetry plane and
+    # the fractures grow up into the 200 ft (before 2026-12-17 it sat 20 ft up, and the
+    # downward wings reached the wall after 6 m).
+    bottom = RES[res][1]
     for s in (40, 60, 80):
         for ratio in (0.9, 0.5):
             cl = [(100 - s / 2, 0), (100 + s / 2, 0)]

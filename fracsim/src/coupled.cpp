@@ -489,6 +489,10 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
     for (int i = 0; i < m.particles(); ++i)
       at_container[i] = pk.x[i] - pk.r[i] < bx.x0 + gap || pk.x[i] + pk.r[i] > bx.x1() - gap ||
                         pk.y[i] - pk.r[i] < bx.y0 + gap || pk.y[i] + pk.r[i] > bx.y1() - gap;
+    // A well along a wall (the seed's chapter 3 wells lie at the bottom of the domain, the
+    // wall their symmetry plane): its own particles are the wellbore, not the container.
+    for (const WellRt& wr : wells)
+      for (int i : wr.particles) at_container[i] = 0;
   }
 
   // A displacement larger than half the domain is no equilibrium of rock: say which

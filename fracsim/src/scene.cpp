@@ -426,15 +426,20 @@ Scene from_config(const common::Config& c) {
         throw c.error(cp + "stage", fmt::format("stage {} does not exist; the well has {} "
                                                 "stage(s), numbered from 0",
                                                 cl.stage, well.stages.size()));
-      for (double sg : {-0.5, 0.5}) {
-        const double ex = cl.x + sg * well.perforation_length * std::cos(cl.angle);
-        const double ey = cl.y + sg * well.perforation_length * std::sin(cl.angle);
-        if (ex <= b.x0 || ex >= b.x1() || ey <= b.y0 || ey >= b.y1())
-          throw c.error(cp + "at",
-                        "the perforation reaches outside the domain; expected it "
-                        "inside (move the cluster or shorten "
-                        "wells[].perforation_length)");
-      }
+      // The notch may leave the domain through one wall only: a well along a wall (the
+      // seed's chapter 3 wells lie at the bottom of the domain) is perforated into the rock.
+      auto inside = [&](double x, double y) {
+        return x > b.x0 && x < b.x1() && y > b.y0 && y < b.y1();
+      };
+      int ends_inside = 0;
+      for (double sg : {-0.5, 0.5})
+        ends_inside += inside(cl.x + sg * well.perforation_length * std::cos(cl.angle),
+                              cl.y + sg * well.perforation_length * std::sin(cl.angle));
+      if (!inside(cl.x, cl.y) || ends_inside == 0)
+        throw c.error(cp + "at",
+                      "the perforation reaches outside the domain; expected it "
+                      "inside, or through one wall at most for a well along that wall "
+                      "(move the cluster or shorten wells[].perforation_length)");
       well.clusters.push_back(cl);
     }
     if (well.clusters.empty() && well.cemented)

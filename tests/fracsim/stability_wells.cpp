@@ -278,3 +278,45 @@ TEST(Wells, FractureAtTheContainerEndsTheRun) {
   EXPECT_DOUBLE_EQ(on.end_time, 60.0);
   EXPECT_TRUE(on.stop_reason.empty());
 }
+
+// The seed's chapter 3 wells lie at the bottom of the domain, the wall their symmetry
+// plane: the perforation notch leaves the domain through that wall, the well's particles
+// are the wellbore, not the container, and the fracture grows up into the rock until it
+// reaches the far wall.
+TEST(Wells, WellAlongTheBottomWallFracturesUpward) {
+  const std::string scene =
+      "seed: 3\n"
+      "domain: {width: 4 m, height: 4 m, thickness: 1 m}\n"
+      "particles: {r_min: 0.08 m, r_max: 0.12 m}\n"
+      "rock: {youngs_modulus: 40 GPa, poisson_ratio: 0.2, permeability: 100 nD, porosity: 0.1,\n"
+      "       critical_strain: {mean: 3.0e-4, sd: 3.0e-5},\n"
+      "       critical_rotation: {mean: 0.005 rad, sd: 0.0005 rad}}\n"
+      "stress: {s_hmin: 5 MPa, s_hmax: 8 MPa}\n"
+      "fluid: {viscosity: 10 cP}\n"
+      "flow: {residual_aperture: 10 um}\n"
+      "wells:\n"
+      "  - name: W\n"
+      "    from: [0.5 m, 0.12 m]\n"
+      "    to: [3.5 m, 0.12 m]\n"
+      "    completion: cemented\n"
+      "    perforation_length: 0.8 m\n"
+      "    clusters:\n"
+      "      - {at: [2 m, 0.12 m]}\n"
+      "    stages:\n"
+      "      - {start: 0 s, end: 60 s, rate: 1.0e-4 m^3/s}\n"
+      "output: {snapshot_every: 0}\n"
+      "time: {end: 60 s, step: 0.1 s, max_step: 1 s, stop_at_boundary: true}\n";
+  const RunResult r = run_text(scene, "bottom.yaml");
+  expect_sound(r, "well along the bottom wall");
+  const auto& fr = r.summary.at("fractures");
+  ASSERT_EQ(fr.size(), 1u);
+  EXPECT_GT(fr[0].at("broken_bonds").get<long>(), 5);
+  // Up into the rock: the tip at least a quarter of the domain above the well (a run that
+  // stopped on the well's own wall would end with the notch alone, 0.4 m high).
+  EXPECT_GT(fr[0].at("tip_m")[1].get<double>(), 1.0) << r.stop_reason;
+  if (!r.stop_reason.empty()) EXPECT_LT(r.end_time, 60.0);
+  // Both ends of the notch outside the domain is still an error.
+  std::string bad = scene;
+  bad.replace(bad.find("perforation_length: 0.8 m"), 25, "perforation_length: 9 m");
+  EXPECT_THROW(parse_scene(bad, "bad.yaml"), common::InputError);
+}

@@ -15,18 +15,18 @@ fluid: {viscosity: 10 cP}
 flow: {residual_aperture: 10 um}
 wells:
   - name: W
-    from: [10 ft, 20 ft]
-    to: [190 ft, 20 ft]
+    from: [10 ft, 0.6 ft]
+    to: [190 ft, 0.6 ft]
     completion: cemented
     shut_in: free
     rate_split: pressure
     clusters:
-      - {at: [25 ft, 20 ft], stage: 0}
-      - {at: [55 ft, 20 ft], stage: 0}
-      - {at: [85 ft, 20 ft], stage: 0}
-      - {at: [115 ft, 20 ft], stage: 0}
-      - {at: [145 ft, 20 ft], stage: 0}
-      - {at: [175 ft, 20 ft], stage: 0}
+      - {at: [25 ft, 0.6 ft], stage: 0}
+      - {at: [55 ft, 0.6 ft], stage: 0}
+      - {at: [85 ft, 0.6 ft], stage: 0}
+      - {at: [115 ft, 0.6 ft], stage: 0}
+      - {at: [145 ft, 0.6 ft], stage: 0}
+      - {at: [175 ft, 0.6 ft], stage: 0}
     stages:
       - {start: 0 s, end: 180 s, rate: 50 bbl/min}
 time: {end: 180 s, step: 0.5 s, max_step: 5 s, stop_at_boundary: true}

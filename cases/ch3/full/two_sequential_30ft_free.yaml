@@ -15,14 +15,14 @@ fluid: {viscosity: 10 cP}
 flow: {residual_aperture: 10 um}
 wells:
   - name: W
-    from: [10 ft, 20 ft]
-    to: [190 ft, 20 ft]
+    from: [10 ft, 0.6 ft]
+    to: [190 ft, 0.6 ft]
     completion: cemented
     shut_in: free
     rate_split: pressure
     clusters:
-      - {at: [115 ft, 20 ft], stage: 0}
-      - {at: [85 ft, 20 ft], stage: 1}
+      - {at: [115 ft, 0.6 ft], stage: 0}
+      - {at: [85 ft, 0.6 ft], stage: 1}
     stages:
       - {start: 0 s, end: 120 s, rate: 50 bbl/min}
       - {start: 150 s, end: 270 s, rate: 50 bbl/min}
