@@ -105,11 +105,13 @@ int main(int argc, char** argv) {
   const std::vector<Variant> variants = {
       {"ref", "coupling tol 1e-6, 100 it, max_step 1 s", "",
        ", coupling: {tolerance: 1.0e-6, max_iterations: 100}", "1"},
-      {"base", "defaults (tol 1e-4, 30 it), max_step 5 s, bonds_per_solve 1", "", "", "5"},
+      {"base", "defaults (iqn-ils, tol 1e-4, 30 it), max_step 5 s, bonds_per_solve 1", "", "", "5"},
       {"bps4", "bonds_per_solve 4", ", bonds_per_solve: 4", "", "5"},
       {"bps16", "bonds_per_solve 16", ", bonds_per_solve: 16", "", "5"},
       {"it5", "coupling max_iterations 5", "", ", coupling: {max_iterations: 5}", "5"},
       {"tol1e2", "coupling tolerance 1e-2", "", ", coupling: {tolerance: 1.0e-2}", "5"},
+      {"aitken", "coupling acceleration aitken (iqn-ils is the default)", "",
+       ", coupling: {acceleration: aitken}", "5"},
       {"dt20", "max_step 20 s", "", "", "20"}};
   std::ofstream out(csv);
   out << "run,knob,steps,breaks,wall_s,mean_abs_a_err,mean_abs_p_err,max_abs_a_err,"
