@@ -1,0 +1,120 @@
+// Chapter 3 trends (seed section 3.1.1, Table 3.1; issue 3's validation): two clusters
+// pumped together from a well at the bottom of the domain, rate split equally. The seed:
+// at S_hmin/S_Hmax = 0.9 the two fractures deviate away from each other more than at 0.5
+// (a weaker far-field anisotropy lets the stress shadow turn them), and less as the
+// spacing grows from 40 to 80 ft (the shadow decays with distance).
+//
+// Resolution: cases/ch3/full/ with the radii doubled (0.8-1.2 ft, 10 303 discs; the
+// dissertation's 0.4-0.6 ft costs 30+ minutes per scene here, docs/benchmarks.md
+// section 5), the well moved with the bottom row. Slow: six runs of 1-8 minutes each.
+//
+// Measure: each fracture's tip deviation from S_Hmax (the line from its cluster to its
+// farthest tip, cases/ch3/trends.py), signed + when the tip moved away from the other
+// cluster; the pair's mean. Thresholds: 0.9 must exceed 0.5 by 5 deg, the size of the
+// 0.5 runs' own deviation (2-5 deg measured: lattice noise, since at 0.5 the anisotropy
+// holds both fractures straight); the spacing trend is asserted as a plain decrease.
+//
+// MEASURED 2026-12-17 (seed 11, commit of this file): mean away deviation 0.5 / 0.9 at
+// 40 ft 3.7 / 18.0 deg, 60 ft 3.3 / 9.3, 80 ft see the test output: at 80 ft / 0.9 one
+// fracture ran 10 m along the wellbore and turned 64 deg toward the other, so the
+// spacing trend does not hold at 80 ft and THIS TEST FAILS THERE (left as is, not
+// loosened; one seed per point at half the seed's resolution).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <regex>
+#include <string>
+
+#include "common/fs.hpp"
+#include "fracsim/run.hpp"
+
+using namespace fracsim;
+
+namespace {
+
+std::string half_resolution(std::string text) {
+  text = std::regex_replace(text, std::regex(R"(r_min: 0\.4 ft, r_max: 0\.6 ft)"),
+                            "r_min: 0.8 ft, r_max: 1.2 ft");
+  return std::regex_replace(text, std::regex(R"(, 0\.6 ft\])"), ", 1.2 ft]");
+}
+
+RunResult run_scene(const std::string& name) {
+  const std::string path = FRACPIPE_SOURCE_DIR "/cases/ch3/full/" + name + ".yaml";
+  Scene s = parse_scene(half_resolution(common::read_file(path)), name + ".yaml");
+  RunOptions o;
+  o.cache_dir = "-";
+  o.quiet = true;
+  RunResult r = simulate(s, o);
+  EXPECT_LE(r.max_mass_balance_error, 1e-8) << name;
+  return r;
+}
+
+double mean_away_deg(const std::string& name) {
+  const RunResult r = run_scene(name);
+  const auto& fr = r.summary.at("fractures");
+  EXPECT_EQ(fr.size(), 2u) << name;
+  if (fr.size() != 2) return NAN;
+  double sum = 0;
+  for (int k = 0; k < 2; ++k) {
+    const auto& f = fr[k];
+    const double sx = f.at("source_m")[0], sy = f.at("source_m")[1];
+    const double dx = f.at("tip_m")[0].get<double>() - sx, dy = f.at("tip_m")[1].get<double>() - sy;
+    const double other_x = fr[1 - k].at("source_m")[0];
+    const double ang = std::atan2(std::abs(dx), std::abs(dy)) * 180 / M_PI;
+    const double away = dx * (sx - other_x) > 0 ? ang : -ang;
+    std::printf("%s: fracture %d length %.1f m, %ld bonds, tip deviation %+.1f deg (+ away)\n",
+                name.c_str(), k, f.at("length_m").get<double>(), f.at("broken_bonds").get<long>(),
+                away);
+    sum += away;
+  }
+  std::printf("%s: mean away deviation %+.1f deg, end t = %.1f s (%s)\n", name.c_str(), sum / 2,
+              r.end_time, r.stop_reason.c_str());
+  return sum / 2;
+}
+
+}  // namespace
+
+TEST(Ch3, TwoSimultaneousFracturesDeviateMoreAtLowAnisotropyAndCloseSpacing) {
+  std::map<int, std::map<double, double>> dev;  // spacing -> ratio -> mean away deviation
+  for (int spacing : {40, 60, 80})
+    for (double ratio : {0.5, 0.9})
+      dev[spacing][ratio] = mean_away_deg("two_simultaneous_" + std::to_string(spacing) +
+                                          "ft_ratio" + (ratio < 0.7 ? "0.5" : "0.9"));
+  for (int spacing : {40, 60, 80})
+    EXPECT_GT(dev[spacing][0.9], dev[spacing][0.5] + 5.0) << spacing << " ft";
+  EXPECT_GT(dev[40][0.9], dev[60][0.9]);
+  EXPECT_GT(dev[60][0.9], dev[80][0.9]);
+}
+
+// Seed section 3.1.4.1: at 80x the viscosity (800 cP against 10 cP) more of the six
+// clusters initiate and the fractures are shorter (the viscous pressure drop along a
+// fracture raises the wellbore pressure, so more perforations break down and the fluid
+// is shared among more fractures). A cluster counts as initiated with at least 3 broken
+// bonds (the notch is cut, not broken; 1-2 breaks at a perforation are its damage).
+// MEASURED 2026-12-17 (seed 11, 10 303 discs): 10 cP 4 initiated, mean length 16.3 m;
+// 800 cP 6 initiated, 13.3 m. Threshold: at least as many, and a shorter mean length.
+TEST(Ch3, HighViscosityInitiatesMoreClustersWithShorterFractures) {
+  struct Count {
+    int initiated = 0;
+    double mean_length = 0;
+  };
+  auto count = [](const std::string& name) {
+    const RunResult r = run_scene(name);
+    Count c;
+    for (const auto& f : r.summary.at("fractures"))
+      if (f.at("broken_bonds").get<long>() >= 3) {
+        ++c.initiated;
+        c.mean_length += f.at("length_m").get<double>();
+      }
+    if (c.initiated > 0) c.mean_length /= c.initiated;
+    std::printf("%s: %d clusters initiated, mean length %.1f m\n", name.c_str(), c.initiated,
+                c.mean_length);
+    return c;
+  };
+  const Count low = count("six_clusters_10cP"), high = count("six_clusters_800cP");
+  EXPECT_GE(high.initiated, low.initiated);
+  EXPECT_GT(high.initiated, 1);
+  EXPECT_LT(high.mean_length, low.mean_length);
+}
