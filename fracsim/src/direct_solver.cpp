@@ -34,12 +34,6 @@ class DirectSolver final : public MechanicsSolver {
   explicit DirectSolver(const DirectOptions& o) : opt_(o) {
     cholmod_start(&c_);
     c_.final_ll = false;  // LDL' is what cholmod_updown works on
-    // Fill-reducing order: the better of AMD and METIS's nested dissection (CHOLMOD's
-    // default tries METIS only for much denser fill). Measured on the six-cluster scene at
-    // 10 303 discs: METIS wins, nnz(L) 2.02e6 -> 1.90e6, factor flops 3.9e8 -> 2.7e8.
-    c_.nmethods = 2;
-    c_.method[0].ordering = CHOLMOD_AMD;
-    c_.method[1].ordering = CHOLMOD_METIS;
     c_.print = 0;
   }
   ~DirectSolver() override {

@@ -338,13 +338,6 @@ struct FlowSolver::Chol {
     c.supernodal = CHOLMOD_SUPERNODAL;
     c.final_ll = false;
     c.print = 0;
-    // The better of AMD and METIS (nested dissection); on the six-cluster scene at 20 611
-    // pores METIS wins: nnz(L) 3.27e5 -> 3.03e5, flops 2.0e7 -> 1.4e7 (the run's flow time
-    // moved within the noise of a shared machine, 17-20 s; supernodal refactoring, tried
-    // again there: 3x slower).
-    c.nmethods = 2;
-    c.method[0].ordering = CHOLMOD_AMD;
-    c.method[1].ordering = CHOLMOD_METIS;
   }
   ~Chol() {
     if (L) cholmod_free_factor(&L, &c);
