@@ -304,6 +304,14 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
       for (int i : wr.particles)
         for (int d = 0; d < 3; ++d)
           m.tethers.push_back({3 * i + d, u[3 * i + d], 100 * m.mean_kn()});
+      // The cement sheath holds to the rock: no fluid enters except at the perforations
+      // (DESIGN 3.5), so the bonds of the wellbore particles do not break (the notch cuts
+      // its own). Without this a fracture could run along the casing, opening against
+      // S_Hmax (measured at 10 303 discs: 10-20 m along a bottom well, at 60-100 MPa).
+      for (int b = 0; b < m.bonds(); ++b) {
+        Bond& bd = r.packing.bonds[b];
+        if (is_well[bd.i] || is_well[bd.j]) bd.eps_c = bd.phi_c = 1e30;
+      }
     } else {
       // Open hole: the fluid column does not fail (its bonds cannot break). The seed also
       // gives it a small shear stiffness; not modelled here (the bonds keep the rock's).

@@ -315,6 +315,16 @@ TEST(Wells, WellAlongTheBottomWallFracturesUpward) {
   // stopped on the well's own wall would end with the notch alone, 0.4 m high).
   EXPECT_GT(fr[0].at("tip_m")[1].get<double>(), 1.0) << r.stop_reason;
   if (!r.stop_reason.empty()) EXPECT_LT(r.end_time, 60.0);
+  // The cement holds: no bond of a wellbore particle (within r_max = 0.12 m of the line)
+  // broke; the fluid left the well through the perforation only.
+  long well_breaks = 0;
+  for (std::size_t b = 0; b < r.bond_state.size(); ++b) {
+    if (r.bond_state[b] != BondState::kBroken) continue;
+    for (int i : {r.packing.bonds[b].i, r.packing.bonds[b].j})
+      well_breaks += r.packing.x[i] >= 0.5 && r.packing.x[i] <= 3.5 &&
+                     std::abs(r.packing.y[i] - 0.12) <= 0.12;
+  }
+  EXPECT_EQ(well_breaks, 0);
   // Both ends of the notch outside the domain is still an error.
   std::string bad = scene;
   bad.replace(bad.find("perforation_length: 0.8 m"), 25, "perforation_length: 9 m");

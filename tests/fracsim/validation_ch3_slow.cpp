@@ -10,15 +10,19 @@
 //
 // Measure: each fracture's tip deviation from S_Hmax (the line from its cluster to its
 // farthest tip, cases/ch3/trends.py), signed + when the tip moved away from the other
-// cluster; the pair's mean. Thresholds: 0.9 must exceed 0.5 by 5 deg, the size of the
-// 0.5 runs' own deviation (2-5 deg measured: lattice noise, since at 0.5 the anisotropy
-// holds both fractures straight); the spacing trend is asserted as a plain decrease.
+// cluster. Asserted: the pair's mean |deviation|, i.e. how far the stress shadow turned
+// the fractures. The sign is printed, not asserted: at this resolution it is not robust
+// (40 ft / 0.9 gave +18.0, +4.5 and -17.9 deg, the last with the two fractures joining,
+// under three round-off-level changes of the code). Thresholds: 0.9 must exceed 0.5 by
+// 5 deg, the size of the 0.5 runs' own deviation at 40-60 ft (2-4 deg: lattice noise,
+// the anisotropy holds them straight); the spacing trend as a plain decrease.
 //
-// MEASURED 2026-12-17 (seed 11, commit of this file): mean away deviation 0.5 / 0.9 at
-// 40 ft 3.7 / 18.0 deg, 60 ft 3.3 / 9.3, 80 ft see the test output: at 80 ft / 0.9 one
-// fracture ran 10 m along the wellbore and turned 64 deg toward the other, so the
-// spacing trend does not hold at 80 ft and THIS TEST FAILS THERE (left as is, not
-// loosened; one seed per point at half the seed's resolution).
+// MEASURED 2026-12-17 (seed 11, cemented well whose bonds hold): mean |deviation| 0.5 /
+// 0.9 at 40 ft 3.7 / 17.9 deg (signed +3.7 / -17.9), 60 ft 2.4 / 10.7 (+2.4 / +10.7),
+// 80 ft 22.8 / 5.0 (-13.1 / +5.0: at 0.5 one fracture turned 36 deg toward the other).
+// So the spacing trend at 0.9 holds (17.9 > 10.7 > 5.0) and 0.9 > 0.5 holds at 40 and
+// 60 ft; AT 80 FT IT FAILS (left as is, not loosened; one seed per point at half the
+// seed's resolution).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -51,7 +55,8 @@ RunResult run_scene(const std::string& name) {
   return r;
 }
 
-double mean_away_deg(const std::string& name) {
+// The pair's mean |deviation| (deg); prints each fracture's signed one.
+double mean_abs_deviation_deg(const std::string& name) {
   const RunResult r = run_scene(name);
   const auto& fr = r.summary.at("fractures");
   EXPECT_EQ(fr.size(), 2u) << name;
@@ -67,9 +72,9 @@ double mean_away_deg(const std::string& name) {
     std::printf("%s: fracture %d length %.1f m, %ld bonds, tip deviation %+.1f deg (+ away)\n",
                 name.c_str(), k, f.at("length_m").get<double>(), f.at("broken_bonds").get<long>(),
                 away);
-    sum += away;
+    sum += std::abs(away);
   }
-  std::printf("%s: mean away deviation %+.1f deg, end t = %.1f s (%s)\n", name.c_str(), sum / 2,
+  std::printf("%s: mean |deviation| %.1f deg, end t = %.1f s (%s)\n", name.c_str(), sum / 2,
               r.end_time, r.stop_reason.c_str());
   return sum / 2;
 }
@@ -77,11 +82,11 @@ double mean_away_deg(const std::string& name) {
 }  // namespace
 
 TEST(Ch3, TwoSimultaneousFracturesDeviateMoreAtLowAnisotropyAndCloseSpacing) {
-  std::map<int, std::map<double, double>> dev;  // spacing -> ratio -> mean away deviation
+  std::map<int, std::map<double, double>> dev;  // spacing -> ratio -> mean |deviation|
   for (int spacing : {40, 60, 80})
     for (double ratio : {0.5, 0.9})
-      dev[spacing][ratio] = mean_away_deg("two_simultaneous_" + std::to_string(spacing) +
-                                          "ft_ratio" + (ratio < 0.7 ? "0.5" : "0.9"));
+      dev[spacing][ratio] = mean_abs_deviation_deg("two_simultaneous_" + std::to_string(spacing) +
+                                                   "ft_ratio" + (ratio < 0.7 ? "0.5" : "0.9"));
   for (int spacing : {40, 60, 80})
     EXPECT_GT(dev[spacing][0.9], dev[spacing][0.5] + 5.0) << spacing << " ft";
   EXPECT_GT(dev[40][0.9], dev[60][0.9]);
@@ -93,8 +98,8 @@ TEST(Ch3, TwoSimultaneousFracturesDeviateMoreAtLowAnisotropyAndCloseSpacing) {
 // fracture raises the wellbore pressure, so more perforations break down and the fluid
 // is shared among more fractures). A cluster counts as initiated with at least 3 broken
 // bonds (the notch is cut, not broken; 1-2 breaks at a perforation are its damage).
-// MEASURED 2026-12-17 (seed 11, 10 303 discs): 10 cP 4 initiated, mean length 16.3 m;
-// 800 cP 6 initiated, 13.3 m. Threshold: at least as many, and a shorter mean length.
+// MEASURED 2026-12-17 (seed 11, 10 303 discs): 10 cP 3 initiated, mean length 21.0 m;
+// 800 cP 4 initiated, 15.2 m. Threshold: at least as many, and a shorter mean length.
 TEST(Ch3, HighViscosityInitiatesMoreClustersWithShorterFractures) {
   struct Count {
     int initiated = 0;
@@ -117,4 +122,29 @@ TEST(Ch3, HighViscosityInitiatesMoreClustersWithShorterFractures) {
   EXPECT_GE(high.initiated, low.initiated);
   EXPECT_GT(high.initiated, 1);
   EXPECT_LT(high.mean_length, low.mean_length);
+}
+
+// Seed section 3.1.2: two clusters 30 ft apart pumped one after the other (right one
+// first, 30 s shut-in between). A free (fluid-filled) first fracture lets the second one
+// turn toward it, a fixed (propped) one holds it off. Measure: the horizontal distance
+// from the second fracture's tip to the first cluster. Threshold: free closer by at
+// least 2 m (5 r_max at this resolution; the clusters are 9.1 m apart).
+// MEASURED 2026-12-17 (seed 11, 10 303 discs): fixed 20.76 m (second fracture 17.8 m
+// long, 74 deg off S_Hmax), free 4.66 m (7.8 m long, 38 deg toward the first).
+TEST(Ch3, FreeTreatmentBringsTheSecondSequentialFractureCloser) {
+  auto distance = [](const std::string& name) -> double {
+    const RunResult r = run_scene(name);
+    const auto& fr = r.summary.at("fractures");
+    EXPECT_EQ(fr.size(), 2u) << name;
+    if (fr.size() != 2) return NAN;
+    const double d =
+        std::abs(fr[1].at("tip_m")[0].get<double>() - fr[0].at("source_m")[0].get<double>());
+    std::printf("%s: second tip %.2f m from the first cluster (lengths %.1f, %.1f m)\n",
+                name.c_str(), d, fr[0].at("length_m").get<double>(),
+                fr[1].at("length_m").get<double>());
+    return d;
+  };
+  const double fixed = distance("two_sequential_30ft_fixed");
+  const double free = distance("two_sequential_30ft_free");
+  EXPECT_LT(free, fixed - 2.0);
 }
