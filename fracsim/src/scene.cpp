@@ -199,7 +199,8 @@ const common::Schema& scene_schema() {
     s.vector("wells[].from", kLength, 2, std::nullopt, "One end [x, y].").required = true;
     s.vector("wells[].to", kLength, 2, std::nullopt, "Other end [x, y].").required = true;
     s.choice("wells[].completion", {"cemented", "open_hole"}, "cemented",
-             "cemented: wellbore particles held, fluid enters only at perforations; "
+             "cemented: wellbore particles held and their bonds do not break (the cement sheath), "
+             "fluid enters only at perforations; "
              "open_hole: wellbore bonds do not break and the whole wall takes fluid.");
     s.quantity("wells[].radius", kLength, "0 m",
                "Particles within this distance of the line are the wellbore (0: r_max).")
