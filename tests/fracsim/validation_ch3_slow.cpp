@@ -6,7 +6,8 @@
 //
 // Resolution: cases/ch3/full/ with the radii doubled (0.8-1.2 ft, 10 303 discs; the
 // dissertation's 0.4-0.6 ft costs 30+ minutes per scene here, docs/benchmarks.md
-// section 5), the well moved with the bottom row. Slow: six runs of 1-8 minutes each.
+// section 5), the well moved with the bottom row. Slow: the three tests took 30, 3 and
+// 3 minutes on one core of this machine (2026-12-17, the other core running CI).
 //
 // Measure: each fracture's tip deviation from S_Hmax (the line from its cluster to its
 // farthest tip, cases/ch3/trends.py), signed + when the tip moved away from the other
