@@ -321,8 +321,8 @@ TEST(Wells, WellAlongTheBottomWallFracturesUpward) {
   for (std::size_t b = 0; b < r.bond_state.size(); ++b) {
     if (r.bond_state[b] != BondState::kBroken) continue;
     for (int i : {r.packing.bonds[b].i, r.packing.bonds[b].j})
-      well_breaks += r.packing.x[i] >= 0.5 && r.packing.x[i] <= 3.5 &&
-                     std::abs(r.packing.y[i] - 0.12) <= 0.12;
+      well_breaks +=
+          r.packing.x[i] >= 0.5 && r.packing.x[i] <= 3.5 && std::abs(r.packing.y[i] - 0.12) <= 0.12;
   }
   EXPECT_EQ(well_breaks, 0);
   // Both ends of the notch outside the domain is still an error.
