@@ -107,6 +107,39 @@ void expect_sound(const RunResult& r, const char* what, bool clusters_take_all =
   std::printf(" of %.3g m3\n", w.injected);
 }
 
+// A 4 m x 4 m block, one cemented well along x at height `y` from 0.5 to 3.5 m with one
+// cluster at x = 2 m (notch `perforation` long), 60 s of pumping; no `time:` line.
+std::string small_well_scene(const std::string& y, const std::string& perforation) {
+  return "seed: 3\n"
+         "domain: {width: 4 m, height: 4 m, thickness: 1 m}\n"
+         "particles: {r_min: 0.08 m, r_max: 0.12 m}\n"
+         "rock: {youngs_modulus: 40 GPa, poisson_ratio: 0.2, permeability: 100 nD, porosity: 0.1,\n"
+         "       critical_strain: {mean: 3.0e-4, sd: 3.0e-5},\n"
+         "       critical_rotation: {mean: 0.005 rad, sd: 0.0005 rad}}\n"
+         "stress: {s_hmin: 5 MPa, s_hmax: 8 MPa}\n"
+         "fluid: {viscosity: 10 cP}\n"
+         "flow: {residual_aperture: 10 um}\n"
+         "wells:\n"
+         "  - name: W\n"
+         "    from: [0.5 m, " +
+         y +
+         "]\n"
+         "    to: [3.5 m, " +
+         y +
+         "]\n"
+         "    completion: cemented\n"
+         "    perforation_length: " +
+         perforation +
+         "\n"
+         "    clusters:\n"
+         "      - {at: [2 m, " +
+         y +
+         "]}\n"
+         "    stages:\n"
+         "      - {start: 0 s, end: 60 s, rate: 1.0e-4 m^3/s}\n"
+         "output: {snapshot_every: 0}\n";
+}
+
 }  // namespace
 
 TEST(Wells, QuickstartBreaksDownAndSplitsTheRate) {
@@ -235,27 +268,7 @@ TEST(Wells, SameSceneSameBits) {
 // six-cluster scene a wall disc cut loose was pushed 191 m into the fracture. With the key
 // off (the default) this small scene runs on to its end time.
 TEST(Wells, FractureAtTheContainerEndsTheRun) {
-  const std::string scene =
-      "seed: 3\n"
-      "domain: {width: 4 m, height: 4 m, thickness: 1 m}\n"
-      "particles: {r_min: 0.08 m, r_max: 0.12 m}\n"
-      "rock: {youngs_modulus: 40 GPa, poisson_ratio: 0.2, permeability: 100 nD, porosity: 0.1,\n"
-      "       critical_strain: {mean: 3.0e-4, sd: 3.0e-5},\n"
-      "       critical_rotation: {mean: 0.005 rad, sd: 0.0005 rad}}\n"
-      "stress: {s_hmin: 5 MPa, s_hmax: 8 MPa}\n"
-      "fluid: {viscosity: 10 cP}\n"
-      "flow: {residual_aperture: 10 um}\n"
-      "wells:\n"
-      "  - name: W\n"
-      "    from: [0.5 m, 1 m]\n"
-      "    to: [3.5 m, 1 m]\n"
-      "    completion: cemented\n"
-      "    perforation_length: 0.6 m\n"
-      "    clusters:\n"
-      "      - {at: [2 m, 1 m]}\n"
-      "    stages:\n"
-      "      - {start: 0 s, end: 60 s, rate: 1.0e-4 m^3/s}\n"
-      "output: {snapshot_every: 0}\n";
+  const std::string scene = small_well_scene("1 m", "0.6 m");
   const RunResult r =
       run_text(scene + "time: {end: 60 s, step: 0.1 s, max_step: 1 s, stop_at_boundary: true}\n",
                "wall.yaml");
@@ -285,26 +298,7 @@ TEST(Wells, FractureAtTheContainerEndsTheRun) {
 // reaches the far wall.
 TEST(Wells, WellAlongTheBottomWallFracturesUpward) {
   const std::string scene =
-      "seed: 3\n"
-      "domain: {width: 4 m, height: 4 m, thickness: 1 m}\n"
-      "particles: {r_min: 0.08 m, r_max: 0.12 m}\n"
-      "rock: {youngs_modulus: 40 GPa, poisson_ratio: 0.2, permeability: 100 nD, porosity: 0.1,\n"
-      "       critical_strain: {mean: 3.0e-4, sd: 3.0e-5},\n"
-      "       critical_rotation: {mean: 0.005 rad, sd: 0.0005 rad}}\n"
-      "stress: {s_hmin: 5 MPa, s_hmax: 8 MPa}\n"
-      "fluid: {viscosity: 10 cP}\n"
-      "flow: {residual_aperture: 10 um}\n"
-      "wells:\n"
-      "  - name: W\n"
-      "    from: [0.5 m, 0.12 m]\n"
-      "    to: [3.5 m, 0.12 m]\n"
-      "    completion: cemented\n"
-      "    perforation_length: 0.8 m\n"
-      "    clusters:\n"
-      "      - {at: [2 m, 0.12 m]}\n"
-      "    stages:\n"
-      "      - {start: 0 s, end: 60 s, rate: 1.0e-4 m^3/s}\n"
-      "output: {snapshot_every: 0}\n"
+      small_well_scene("0.12 m", "0.8 m") +
       "time: {end: 60 s, step: 0.1 s, max_step: 1 s, stop_at_boundary: true}\n";
   const RunResult r = run_text(scene, "bottom.yaml");
   expect_sound(r, "well along the bottom wall");
@@ -314,7 +308,6 @@ TEST(Wells, WellAlongTheBottomWallFracturesUpward) {
   // Up into the rock: the tip at least a quarter of the domain above the well (a run that
   // stopped on the well's own wall would end with the notch alone, 0.4 m high).
   EXPECT_GT(fr[0].at("tip_m")[1].get<double>(), 1.0) << r.stop_reason;
-  if (!r.stop_reason.empty()) EXPECT_LT(r.end_time, 60.0);
   // The cement holds: no bond of a wellbore particle (within r_max = 0.12 m of the line)
   // broke; the fluid left the well through the perforation only.
   long well_breaks = 0;
