@@ -260,7 +260,9 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
   spdlog::info("flow lattice: {} pores, {} throats", lat->pores(), lat->throats());
   std::vector<int> throat_bond(lat->throats());
   for (int t = 0; t < lat->throats(); ++t) throat_bond[t] = lat->throat(t).bond;
-  FlowSolver fs(*lat);
+  FlowSolverOptions fso;
+  fso.stale_tolerance = scene.flow_stale_factor;
+  FlowSolver fs(*lat, fso);
   std::vector<int> source_pores;
   for (std::size_t k = 0; k < scene.injections.size(); ++k) {
     const auto& inj = scene.injections[k];
@@ -640,6 +642,10 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
           std::swap(m.state, state_start);
           update_apertures(m, u, *lat, throat_bond, wet_pores);
           ss = fs.step(dt);
+          r.flow_factorizations += ss.refactored;
+          r.flow_rank1_columns += ss.rank1_updates;
+          r.flow_refinements += ss.refinements;
+          r.flow_stale_fallbacks += ss.stale_fallback;
           for (WellRt& wr : wells)
             for (ClusterRt& c : wr.clusters) c.taken = cluster_inflow(wr, c, p_start, dt);
         }
@@ -813,6 +819,7 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
   progress.finish();
   r.flow_steps = step;
   r.relaxation_fallbacks = solver.fallbacks;
+  r.coupling_fallbacks = accel.fallbacks();
   r.mechanics_solves = solver.solves;
   r.mechanics_passes = solver.passes;
   r.end_time = t;

@@ -569,6 +569,7 @@ void FlowSolver::factorize(double dt_inv) {
   for (int k = 0; k < n; ++k) C.pinv[perm[k]] = k;
   factored_dt_inv_ = dt_inv;
   factored_revision_ = L.revision();
+  stale_ = 0;
 }
 
 // Applies the conductance and storage changes since the last factorisation as rank-1
@@ -588,9 +589,18 @@ int FlowSolver::update_factor(double dt_inv) {
     if (c.r1 >= 0 && c.r1 < c.r0) std::swap(c.r0, c.r1), std::swap(c.v0, c.v1);
     (dg > 0 ? up : down).push_back(c);
   };
+  // Left out (stale) when within the tolerance of the factored value; the solve's
+  // refinement makes up for it (FlowSolverOptions::stale_tolerance).
+  const double tol = opt_.stale_tolerance;
+  auto small = [tol](double v, double f) { return tol > 0 && std::abs(v - f) <= tol * f; };
+  int skipped = 0;
   for (int t = 0; t < L.throats(); ++t) {
     const double g = L.conductance(t);
     if (g == factored_g_[t]) continue;
+    if (small(g, factored_g_[t])) {
+      ++skipped;
+      continue;
+    }
     const Throat& th = L.throat(t);
     const int a = free_index_[th.a], b = free_index_[th.b];
     changes.emplace_back(t, g);
@@ -601,6 +611,10 @@ int FlowSolver::update_factor(double dt_inv) {
     const double s = L.storage(k);
     const int slot = L.throats() + k;
     if (s == factored_g_[slot]) continue;
+    if (small(s, factored_g_[slot])) {
+      ++skipped;
+      continue;
+    }
     changes.emplace_back(slot, s);
     add(free_index_[k], -1, dt_inv * (s - factored_g_[slot]));
   }
@@ -637,6 +651,7 @@ int FlowSolver::update_factor(double dt_inv) {
   }
   for (const auto& [slot, v] : changes) factored_g_[slot] = v;
   factored_revision_ = L.revision();
+  stale_ = skipped;
   return static_cast<int>(cols);
 }
 
@@ -730,32 +745,53 @@ StepStats FlowSolver::solve(double dt) {
         st.rank1_updates = u;
       }
     }
+    st.stale_entries = stale_;
     Chol& C = *chol_;
     std::vector<double> r;
     cholmod_dense* B = cholmod_allocate_dense(n, 1, n, CHOLMOD_REAL, &C.c);
     double* bx = static_cast<double*>(B->x);
-    double scale = 0;
-    for (int k : free_pores_) scale = std::max(scale, std::abs(q_[k]));
+    double q_scale = 0;
+    for (int k : free_pores_) q_scale = std::max(q_scale, std::abs(q_[k]));
+    const std::vector<double> p0 = p;
     // Newton on a linear system: the first solve gives the increment from p^n, the
-    // following ones refine it against the residual evaluated in flux form.
-    double last = 0;
-    for (int it = 0; it <= opt_.refinement_steps; ++it) {
-      residual(dt, p, r);
-      double rmax = 0;
-      for (double v : r) rmax = std::max(rmax, std::abs(v));
-      if (it == 0) {
-        scale = std::max(scale, rmax);
-      } else if (rmax <= 1e-15 * scale || rmax > 0.5 * last) {
-        break;  // at round-off, or no longer improving
+    // following ones refine it against the residual evaluated in flux form. Returns whether
+    // it stopped at round-off or stagnation (not for want of steps) and how far it got.
+    auto refine = [&](int steps, double& rel) {
+      double last = 0, scale = q_scale;
+      for (int it = 0; it <= steps; ++it) {
+        residual(dt, p, r);
+        double rmax = 0;
+        for (double v : r) rmax = std::max(rmax, std::abs(v));
+        if (it == 0) {
+          scale = std::max(scale, rmax);
+        } else if (rmax <= 1e-15 * scale || rmax > 0.5 * last) {
+          rel = scale > 0 ? std::min(rmax, last) / scale : 0.0;
+          return true;  // at round-off, or no longer improving
+        }
+        last = rmax;
+        if (it > 0) ++st.refinements;
+        std::copy(r.begin(), r.end(), bx);
+        cholmod_dense* X = cholmod_solve(CHOLMOD_A, C.L, B, &C.c);
+        if (!X) throw common::RunError("CHOLMOD solve of the flow matrix failed");
+        const double* xx = static_cast<const double*>(X->x);
+        for (int k : free_pores_) p[k] += xx[free_index_[k]];
+        cholmod_free_dense(&X, &C.c);
       }
-      last = rmax;
-      if (it > 0) ++st.refinements;
-      std::copy(r.begin(), r.end(), bx);
-      cholmod_dense* X = cholmod_solve(CHOLMOD_A, C.L, B, &C.c);
-      if (!X) throw common::RunError("CHOLMOD solve of the flow matrix failed");
-      const double* xx = static_cast<const double*>(X->x);
-      for (int k : free_pores_) p[k] += xx[free_index_[k]];
-      cholmod_free_dense(&X, &C.c);
+      rel = 1;
+      return false;
+    };
+    double rel = 0;
+    if (stale_ == 0) {
+      refine(opt_.refinement_steps, rel);
+    } else if (!refine(std::max(opt_.refinement_steps, 40), rel) || rel > 1e-8) {
+      // The stale factor did not reach round-off (it contracts by the tolerance per solve,
+      // so this should not happen): exact factor, from the start.
+      st.stale_fallback = true;
+      factorize(dt_inv);
+      st.refactored = true;
+      st.stale_entries = 0;
+      p = p0;
+      refine(opt_.refinement_steps, rel);
     }
     cholmod_free_dense(&B, &C.c);
   }

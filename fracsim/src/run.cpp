@@ -464,8 +464,13 @@ RunResult simulate(const Scene& scene, const RunOptions& opt) {
     j["coupling_passes"] = r.coupling_passes;  // flow solve + mechanics solve pairs
     j["loose_particles"] = r.loose_particles;  // no fluid force: no intact path to held rock
     j["relaxation_fallbacks"] = r.relaxation_fallbacks;
-    j["mechanics_solves"] = r.mechanics_solves;  // equilibrium solves of the coupled run
-    j["mechanics_passes"] = r.mechanics_passes;  // their factor solves
+    j["mechanics_solves"] = r.mechanics_solves;          // equilibrium solves of the coupled run
+    j["mechanics_passes"] = r.mechanics_passes;          // their factor solves
+    j["flow_factorizations"] = r.flow_factorizations;    // numeric, of the flow matrix
+    j["flow_rank1_columns"] = r.flow_rank1_columns;      // factor updates instead
+    j["flow_refinements"] = r.flow_refinements;          // refinement solves
+    j["flow_stale_fallbacks"] = r.flow_stale_fallbacks;  // stale factor failed: refactored
+    j["coupling_fallbacks"] = r.coupling_fallbacks;      // IQN-ILS passes that relaxed instead
     j["end_time_s"] = r.end_time;
     j["stop_reason"] = r.stop_reason.empty() ? "end of the scene's time" : r.stop_reason;
   }

@@ -170,6 +170,15 @@ const common::Schema& scene_schema() {
     s.quantity("flow.residual_aperture", kLength, "0 m",
                "Added to the opening of every broken bond's throat (k = b^2/12).")
         .min = 0;
+    auto& sf = s.number(
+        "flow.stale_factor", 0.1,
+        "Conductance and storage changes of at most this fraction are left out of the flow "
+        "factor; iterative refinement on the exact mass residual makes up for them (it "
+        "contracts by this fraction per solve) and refactors when it cannot; the answer is "
+        "the same to round-off, and the six-cluster scene at 10 000 discs ran in 0.75 of "
+        "the time (docs/benchmarks.md). 0: every change updates or refactors the factor.");
+    sf.min = 0;
+    sf.max = 0.5;
     s.section("flow.coupling", "Flow-mechanics iterations within a time step.");
     auto& ci = s.integer("flow.coupling.max_iterations", 30, "Iteration limit per step.");
     ci.min = 1;
@@ -458,6 +467,7 @@ Scene from_config(const common::Config& c) {
             throw c.error("wells",
                           "two stages pumping at the same time have different "
                           "viscosities; expected one fluid at a time");
+  s.flow_stale_factor = c.number("flow.stale_factor");
   s.coupling_max_iterations = static_cast<int>(c.integer("flow.coupling.max_iterations"));
   s.coupling_tolerance = c.number("flow.coupling.tolerance");
   s.coupling_relaxation = c.number("flow.coupling.relaxation");

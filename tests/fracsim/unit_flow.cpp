@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <set>
 #include <vector>
 
@@ -232,6 +233,55 @@ TEST(FlowSolver, UpdatesAgreeWithRefactorisation) {
     EXPECT_LT(sb.balance.relative_error(), fracpipe::tol::kMassBalance);
   }
   EXPECT_GE(updated, static_cast<int>(crack.size()) - 1);
+}
+
+// A stale factor (changes of at most stale_tolerance left out) plus refinement on the exact
+// residual gives the pressures of the exact factor: the fracture apertures drift by a few
+// per cent per step, as they do between coupling passes, and the new throats go in exactly.
+TEST(FlowSolver, StaleFactorAgreesWithExactFactor) {
+  FlowParams fp;
+  fp.permeability = 1e-20;
+  FlowLattice L(small_packing(), fp);
+  const std::vector<int> crack = L.throats_crossing(1, 7.3, 14, 7.3);
+  ASSERT_GT(crack.size(), 10u);
+  FlowSolverOptions stale, exact;
+  stale.stale_tolerance = 0.1;
+  FlowSolver a(L, stale), b(L, exact);
+  for (FlowSolver* s : {&a, &b}) {
+    s->set_injection(L.throat(crack[crack.size() / 2]).a, 1e-5);
+    s->fix_pressure(0, 0.0);
+  }
+  for (int t : crack) L.set_aperture(t, 1e-4);
+  a.step(10.0), b.step(10.0);
+  int stale_steps = 0, fallbacks = 0, refactored = 0, exact_refactored = 0;
+  for (int n = 1; n <= 30; ++n) {
+    // Every throat of the crack opens by 1-3% per step (cubic: 3-9% in conductance); every
+    // fifth step one of them doubles (an update the factor must take).
+    for (std::size_t k = 0; k < crack.size(); ++k)
+      L.set_aperture(crack[k], L.aperture(crack[k]) * (1 + 0.01 * (1 + (n + k) % 3)));
+    if (n % 5 == 0)
+      L.set_aperture(crack[n % crack.size()], 2 * L.aperture(crack[n % crack.size()]));
+    const StepStats sa = a.step(10.0), sb = b.step(10.0);
+    stale_steps += sa.stale_entries > 0;
+    fallbacks += sa.stale_fallback;
+    refactored += sa.refactored;
+    exact_refactored += sb.refactored;
+    EXPECT_EQ(sb.stale_entries, 0);
+    double diff = 0, mag = 0;
+    for (int k = 0; k < L.pores(); ++k) {
+      diff = std::max(diff, std::abs(a.pressure()[k] - b.pressure()[k]));
+      mag = std::max(mag, std::abs(b.pressure()[k]));
+    }
+    EXPECT_LE(diff, fracpipe::tol::kFactorAgreement * mag) << "step " << n;
+    EXPECT_LT(sa.balance.relative_error(), fracpipe::tol::kMassBalance) << "step " << n;
+  }
+  // The drift stays out of the factor in half the steps (measured 15 of 30), which then
+  // need no refactorisation, and never needs the exact fallback (the contraction bound).
+  std::printf("stale steps %d, refactorisations %d (exact factor: %d)\n", stale_steps, refactored,
+              exact_refactored);
+  EXPECT_GE(stale_steps, 10);
+  EXPECT_EQ(fallbacks, 0);
+  EXPECT_LE(refactored, exact_refactored - 10);
 }
 
 // Closed domain: everything injected is stored (compressed) or fills the fracture.

@@ -156,6 +156,12 @@ struct FlowSolverOptions {
   // Iterative refinement steps on the mass residual after each solve (stops early when
   // the residual is at round-off).
   int refinement_steps = 3;
+  // Conductance and storage changes of at most this fraction of the value in the factor
+  // are left out of it (the factor goes stale by at most that much per entry); the solve
+  // then iterates on the exact mass residual, which contracts by at least this fraction per
+  // solve (A_f (1 - s) <= A <= A_f (1 + s)), up to round-off, and refactors exactly when
+  // it does not get there. 0: every change goes into the factor.
+  double stale_tolerance = 0.0;
 };
 
 // Volumes of one step or cumulated (m^3). Balance: injected = stored + fracture + leaked.
@@ -177,9 +183,11 @@ struct MassBalance {
 
 struct StepStats {
   MassBalance balance;
-  bool refactored = false;  // numeric factorisation this step
-  int rank1_updates = 0;    // rank-1 updates applied this step
-  int refinements = 0;      // iterative-refinement solves
+  bool refactored = false;      // numeric factorisation this step
+  int rank1_updates = 0;        // rank-1 updates applied this step
+  int refinements = 0;          // iterative-refinement solves
+  int stale_entries = 0;        // changes left out of the factor (FlowSolverOptions)
+  bool stale_fallback = false;  // the stale factor did not converge: refactored
 };
 
 class FlowSolver {
@@ -244,6 +252,7 @@ class FlowSolver {
   double factored_dt_inv_ = -1;
   std::uint64_t factored_revision_ = 0;
   std::vector<double> factored_g_;
+  int stale_ = 0;  // entries of the factor that differ from the matrix
   MassBalance total_;
 };
 

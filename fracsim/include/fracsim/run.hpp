@@ -72,6 +72,11 @@ struct RunResult {
   long relaxation_fallbacks = 0;  // mechanics solves the relaxation solver had to finish
   long mechanics_solves = 0;      // equilibrium solves in the coupled run
   long mechanics_passes = 0;      // their factor solves (active-set passes and refinements)
+  long flow_factorizations = 0;   // numeric factorisations of the flow matrix
+  long flow_rank1_columns = 0;    // rank-1 factor updates applied instead
+  long flow_refinements = 0;      // iterative-refinement solves of the flow
+  long flow_stale_fallbacks = 0;  // solves the stale factor could not finish (refactored)
+  long coupling_fallbacks = 0;    // coupling passes where IQN-ILS fell back to relaxation
   double end_time = 0;
   std::string stop_reason;  // why the run ended before the scene's end time ("" if it did not)
   double final_residual = 0;
