@@ -112,6 +112,9 @@ int main(int argc, char** argv) {
       {"tol1e2", "coupling tolerance 1e-2", "", ", coupling: {tolerance: 1.0e-2}", "5"},
       {"aitken", "coupling acceleration aitken (iqn-ils is the default)", "",
        ", coupling: {acceleration: aitken}", "5"},
+      {"exact", "flow stale_factor 0 (every change into the factor; 0.1 is the default)", "",
+       ", stale_factor: 0", "5"},
+      {"stale03", "flow stale_factor 0.3", "", ", stale_factor: 0.3", "5"},
       {"dt20", "max_step 20 s", "", "", "20"}};
   std::ofstream out(csv);
   out << "run,knob,steps,breaks,wall_s,mean_abs_a_err,mean_abs_p_err,max_abs_a_err,"

@@ -1,5 +1,6 @@
 #include "fracsim/run.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <filesystem>
@@ -365,6 +366,13 @@ RunResult simulate(const Scene& scene, const RunOptions& opt) {
     r.effects.push_back("flow");
     if (!scene.injections.empty()) r.effects.push_back("injection");
     if (!scene.wells.empty()) r.effects.push_back("wells");
+    // Cemented: casing held, the wellbore particles' bonds unbreakable (the cement sheath),
+    // fluid only at the perforations; open hole: the whole wellbore wall takes fluid.
+    const auto cemented = [](const Scene::Well& w) { return w.cemented; };
+    if (std::any_of(scene.wells.begin(), scene.wells.end(), cemented))
+      r.effects.push_back("cemented_wellbore");
+    if (!std::all_of(scene.wells.begin(), scene.wells.end(), cemented))
+      r.effects.push_back("open_hole_wellbore");
     for (const Scene::Well& w : scene.wells)
       if (w.equal_split) {
         r.effects.push_back("equal_rate_split");

@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "common/fs.hpp"
 #include "common/h5.hpp"
 #include "fracsim/run.hpp"
 #include "fracsim/scene.hpp"
@@ -118,6 +119,26 @@ TEST_F(Effects, OpenCrackWithoutPressureHasNoCrackPressure) {
   const auto effects = j.at("effects").get<std::vector<std::string>>();
   EXPECT_TRUE(has(effects, "cracks"));
   EXPECT_FALSE(has(effects, "crack_pressure"));
+}
+
+// A well names its completion: the cement rule (held casing, the wellbore particles' bonds
+// unbreakable, fluid only at the perforations) runs only for cemented wells.
+TEST_F(Effects, WellsNameTheirCompletion) {
+  for (const char* completion : {"cemented", "open_hole"}) {
+    std::string text =
+        common::read_file(FRACPIPE_SOURCE_DIR "/cases/ch3/test/six_clusters_cemented.yaml");
+    const std::size_t at = text.find("completion: cemented");
+    ASSERT_NE(at, std::string::npos);
+    text.replace(at, 20, std::string("completion: ") + completion);
+    const std::size_t t = text.find("\ntime:");
+    text = text.substr(0, t + 1) + "time: {end: 0.5 s, step: 0.5 s}" +
+           text.substr(text.find('\n', t + 1));
+    const auto effects = run(text).at("effects").get<std::vector<std::string>>();
+    EXPECT_TRUE(has(effects, "wells"));
+    const bool cemented = std::string(completion) == "cemented";
+    EXPECT_EQ(has(effects, "cemented_wellbore"), cemented) << completion;
+    EXPECT_EQ(has(effects, "open_hole_wellbore"), !cemented) << completion;
+  }
 }
 
 }  // namespace
