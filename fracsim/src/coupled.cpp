@@ -506,12 +506,16 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
   }
 
   // A displacement larger than half the domain is no equilibrium of rock: say which
-  // particle, where, how many intact bonds it keeps and whether it counts as loose.
+  // particle, where, how many intact bonds it keeps. A particle at the container thrown out
+  // that way is a fracture arriving there in an unstable burst (time.stop_at_boundary): the
+  // caller rolls the step back and ends the run. Elsewhere the step is rolled back and
+  // retried shorter, as for a mechanics solve that did not converge (measured: a 41 213-disc
+  // six-cluster run threw a disc hanging by one bond 128 m at t = 78.7 s, 2 m from the
+  // right wall), and the run fails only at the smallest step.
   const double u_limit = 0.5 * std::min(scene.packing.box.width, scene.packing.box.height);
-  // A particle at the container thrown out that way is a fracture arriving there in an
-  // unstable burst (time.stop_at_boundary): the caller rolls the step back and ends the run.
   int container_particle = -1;
-  auto check_displacements = [&](double time, const char* after) {
+  std::string displacement_reason;
+  auto check_displacements = [&](double time, double step, double smallest, const char* after) {
     int worst = -1;
     double umax = 0;
     for (int i = 0; i < m.particles(); ++i) {
@@ -521,17 +525,24 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
     if (worst < 0 || umax <= u_limit) return false;
     if (scene.stop_at_boundary && at_container[worst] && std::isfinite(umax)) {
       container_particle = worst;
+      displacement_reason = "a particle at the container was thrown out";
       return true;
     }
     int intact = 0;
     for (int b = 0; b < m.bonds(); ++b)
       if (m.state[b] == BondState::kIntact && (pk.bonds[b].i == worst || pk.bonds[b].j == worst))
         ++intact;
-    throw common::RunError(fmt::format(
-        "t = {:.6g} s: after the {} solve particle {} (at ({:.4g}, {:.4g}) m) moved {:.3g} m, "
-        "more than half the domain; it keeps {} intact bond(s); the mechanics lost its "
-        "equilibrium",
-        time, after, worst, pk.x[worst], pk.y[worst], umax, intact));
+    const std::string what = fmt::format(
+        "after the {} solve particle {} (at ({:.4g}, {:.4g}) m) moved {:.3g} m, more than half "
+        "the domain; it keeps {} intact bond(s)",
+        after, worst, pk.x[worst], pk.y[worst], umax, intact);
+    if (step <= smallest)
+      throw common::RunError(fmt::format(
+          "t = {:.6g} s: {}; the mechanics lost its equilibrium even at the smallest time step "
+          "{:.3g} s",
+          time, what, step));
+    displacement_reason = what;
+    return true;
   };
   // Pieces of rock broken loose: particles whose intact bonds no longer connect them to a
   // piece that is held (a tether or the largest piece; not a wall: walls only push, and a
@@ -662,8 +673,8 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
         auto sc = timer.scope("mechanics");
         apply_fluid_forces(p_mech);
         const SolveStats st = solver.solve(m, u);
-        if (check_displacements(t + dt, "coupling")) {
-          reject_reason = "a particle at the container was thrown out";
+        if (check_displacements(t + dt, dt, min_dt, "coupling")) {
+          reject_reason = displacement_reason;
           break;
         }
         if (!st.converged) {
@@ -693,9 +704,9 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
         bo.max_breaks = std::min<long>(bo.max_breaks, scene.max_breaks_per_time_step + 1);
         bo.after_breaks = [&] { apply_fluid_forces(p_mech); };  // a piece may be loose now
         bs = equilibrate_and_break(m, solver, u, t + dt, bo, r.events);
-        if (check_displacements(t + dt, "breaking")) {
+        if (check_displacements(t + dt, dt, min_dt, "breaking")) {
           rejected = true;
-          reject_reason = "a particle at the container was thrown out";
+          reject_reason = displacement_reason;
           break;
         }
       }
