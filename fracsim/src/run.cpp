@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <limits>
@@ -502,7 +503,13 @@ RunResult simulate(const Scene& scene, const RunOptions& opt) {
 RunResult run_to_folder(const Scene& scene, const std::string& out_dir, const RunOptions& opt) {
   RunResult r = simulate(scene, opt);
   common::OutputDir out(out_dir);
+  const auto t0 = std::chrono::steady_clock::now();
   write_outputs(scene, r, out.path("result.h5"), out.path("result.xdmf"), "result.h5");
+  // The output phase: result.h5 and result.xdmf (summary.json itself is a few kB).
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  nlohmann::json& timing = r.summary["timing_s"];
+  timing["output"] = secs;
+  timing["total"] = timing.value("total", 0.0) + secs;
   common::write_json_atomic(out.path("summary.json"), r.summary);
   out.commit();
   spdlog::info("wrote {}/result.h5, result.xdmf, summary.json", out_dir);
