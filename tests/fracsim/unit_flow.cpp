@@ -36,6 +36,40 @@ double hull_area(const FlowLattice& L, const Packing& p) {
   return a;
 }
 
+// Largest pressure difference between two solvers of the same lattice, relative to the
+// largest pressure of the second.
+double relative_pressure_difference(const FlowSolver& a, const FlowSolver& b) {
+  double diff = 0, mag = 0;
+  for (std::size_t k = 0; k < b.pressure().size(); ++k) {
+    diff = std::max(diff, std::abs(a.pressure()[k] - b.pressure()[k]));
+    mag = std::max(mag, std::abs(b.pressure()[k]));
+  }
+  return mag > 0 ? diff / mag : diff;
+}
+
+// Nanodarcy matrix with a line of throats across it (the crack to open) and two solvers on
+// it, each injecting at the crack's middle with pore 0 held at zero.
+struct CrackPair {
+  FlowLattice L;
+  std::vector<int> crack;
+  FlowSolver a, b;
+  CrackPair(const FlowSolverOptions& oa, const FlowSolverOptions& ob)
+      : L(small_packing(),
+          [] {
+            FlowParams fp;
+            fp.permeability = 1e-20;
+            return fp;
+          }()),
+        crack(L.throats_crossing(1, 7.3, 14, 7.3)),
+        a(L, oa),
+        b(L, ob) {
+    for (FlowSolver* s : {&a, &b}) {
+      s->set_injection(L.throat(crack[crack.size() / 2]).a, 1e-5);
+      s->fix_pressure(0, 0.0);
+    }
+  }
+};
+
 }  // namespace
 
 TEST(FlowLattice, TopologyMatchesDelaunayCounts) {
@@ -203,19 +237,14 @@ TEST(FlowLattice, ThroatsCrossingIncludesCutBonds) {
 
 // Rank-1 updates of the LDL' factor give the same pressures as refactorisations.
 TEST(FlowSolver, UpdatesAgreeWithRefactorisation) {
-  FlowParams fp;
-  fp.permeability = 1e-20;
-  FlowLattice L(small_packing(), fp);
-  const std::vector<int> crack = L.throats_crossing(1, 7.3, 14, 7.3);
-  ASSERT_GT(crack.size(), 10u);
   FlowSolverOptions up, re;
   up.max_rank1_updates = 1000;
   re.max_rank1_updates = 0;
-  FlowSolver a(L, up), b(L, re);
-  for (FlowSolver* s : {&a, &b}) {
-    s->set_injection(L.throat(crack[crack.size() / 2]).a, 1e-5);
-    s->fix_pressure(0, 0.0);
-  }
+  CrackPair c(up, re);
+  FlowLattice& L = c.L;
+  const std::vector<int>& crack = c.crack;
+  FlowSolver &a = c.a, &b = c.b;
+  ASSERT_GT(crack.size(), 10u);
   int updated = 0;
   for (std::size_t n = 0; n < crack.size(); ++n) {
     L.set_aperture(crack[n], 1e-4 * (1 + n % 3));  // opens, and changes earlier ones
@@ -223,12 +252,7 @@ TEST(FlowSolver, UpdatesAgreeWithRefactorisation) {
     const StepStats sa = a.step(10.0), sb = b.step(10.0);
     updated += sa.rank1_updates > 0;
     EXPECT_EQ(sb.rank1_updates, 0);
-    double diff = 0, mag = 0;
-    for (int k = 0; k < L.pores(); ++k) {
-      diff = std::max(diff, std::abs(a.pressure()[k] - b.pressure()[k]));
-      mag = std::max(mag, std::abs(b.pressure()[k]));
-    }
-    EXPECT_LE(diff, fracpipe::tol::kFactorAgreement * mag) << "step " << n;
+    EXPECT_LE(relative_pressure_difference(a, b), fracpipe::tol::kFactorAgreement) << "step " << n;
     EXPECT_LT(sa.balance.relative_error(), fracpipe::tol::kMassBalance);
     EXPECT_LT(sb.balance.relative_error(), fracpipe::tol::kMassBalance);
   }
@@ -239,18 +263,13 @@ TEST(FlowSolver, UpdatesAgreeWithRefactorisation) {
 // residual gives the pressures of the exact factor: the fracture apertures drift by a few
 // per cent per step, as they do between coupling passes, and the new throats go in exactly.
 TEST(FlowSolver, StaleFactorAgreesWithExactFactor) {
-  FlowParams fp;
-  fp.permeability = 1e-20;
-  FlowLattice L(small_packing(), fp);
-  const std::vector<int> crack = L.throats_crossing(1, 7.3, 14, 7.3);
-  ASSERT_GT(crack.size(), 10u);
   FlowSolverOptions stale, exact;
   stale.stale_tolerance = 0.1;
-  FlowSolver a(L, stale), b(L, exact);
-  for (FlowSolver* s : {&a, &b}) {
-    s->set_injection(L.throat(crack[crack.size() / 2]).a, 1e-5);
-    s->fix_pressure(0, 0.0);
-  }
+  CrackPair c(stale, exact);
+  FlowLattice& L = c.L;
+  const std::vector<int>& crack = c.crack;
+  FlowSolver &a = c.a, &b = c.b;
+  ASSERT_GT(crack.size(), 10u);
   for (int t : crack) L.set_aperture(t, 1e-4);
   a.step(10.0), b.step(10.0);
   int stale_steps = 0, fallbacks = 0, refactored = 0, exact_refactored = 0;
@@ -267,12 +286,7 @@ TEST(FlowSolver, StaleFactorAgreesWithExactFactor) {
     refactored += sa.refactored;
     exact_refactored += sb.refactored;
     EXPECT_EQ(sb.stale_entries, 0);
-    double diff = 0, mag = 0;
-    for (int k = 0; k < L.pores(); ++k) {
-      diff = std::max(diff, std::abs(a.pressure()[k] - b.pressure()[k]));
-      mag = std::max(mag, std::abs(b.pressure()[k]));
-    }
-    EXPECT_LE(diff, fracpipe::tol::kFactorAgreement * mag) << "step " << n;
+    EXPECT_LE(relative_pressure_difference(a, b), fracpipe::tol::kFactorAgreement) << "step " << n;
     EXPECT_LT(sa.balance.relative_error(), fracpipe::tol::kMassBalance) << "step " << n;
   }
   // The drift stays out of the factor in half the steps (measured 15 of 30), which then
