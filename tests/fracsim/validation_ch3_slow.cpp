@@ -6,8 +6,9 @@
 //
 // Resolution: cases/ch3/full/ with the radii doubled (0.8-1.2 ft, 10 303 discs; the
 // dissertation's 0.4-0.6 ft costs 30+ minutes per scene here, docs/benchmarks.md
-// section 5), the well moved with the bottom row. Slow: the three tests took 30, 3 and
-// 3 minutes on one core of this machine (2026-12-17, the other core running CI).
+// section 5), the well moved with the bottom row. Slow: the three tests took 12.3, 1.5
+// and 1.5 minutes on one core of this machine (2026-12-18, the other core running the
+// 41 213-disc benchmark; 30, 3 and 3 minutes before the stale flow factor).
 //
 // Measure: each fracture's tip deviation from S_Hmax (the line from its cluster to its
 // farthest tip, cases/ch3/trends.py), signed + when the tip moved away from the other
@@ -24,6 +25,13 @@
 // So the spacing trend at 0.9 holds (17.9 > 10.7 > 5.0) and 0.9 > 0.5 holds at 40 and
 // 60 ft; AT 80 FT IT FAILS (left as is, not loosened; one seed per point at half the
 // seed's resolution).
+// REMEASURED 2026-12-18 (stale flow factor, same seed): 40 ft 3.7 / 13.3 (+4.7, +2.8 /
+// -22.7, -3.8), 60 ft 3.9 / 10.7, 80 ft 32.3 / 5.0 (at 0.5 one fracture, 582 bonds, turned
+// 62.6 deg toward the other and reached the right wall near the bottom): fails at 80 ft
+// again. Other seeds at 80 ft only (cases/ch3/README.md): seed 12 14.2 / 18.5 (0.9 above
+// 0.5 by 4.3 deg, under the 5 deg threshold; the two turned fractures 10.9 and 14.5 m
+// long), seed 13 1.4 / 7.7 (passes). Viscosity and sequential tests unchanged: 3 clusters
+// 21.0 m against 4 clusters 15.2 m; second tip 20.76 m (fixed) against 4.66 m (free).
 #include <gtest/gtest.h>
 
 #include <cmath>
