@@ -510,9 +510,12 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
   // that way is a fracture arriving there in an unstable burst (time.stop_at_boundary): the
   // caller rolls the step back and ends the run. Elsewhere the step is rolled back and
   // retried shorter, as for a mechanics solve that did not converge (measured: a 41 213-disc
-  // six-cluster run threw a disc hanging by one bond 128 m at t = 78.7 s, 2 m from the
+  // six-cluster run threw a disc hanging by one bond 128 m at t = 78.7 s, 0.6 m from the
   // right wall), and the run fails only at the smallest step.
   const double u_limit = 0.5 * std::min(scene.packing.box.width, scene.packing.box.height);
+  // Which particles are broken loose (loose_particles below, refreshed with the fluid forces).
+  std::vector<char> loose_cache(m.particles(), 0);
+  long loose_count_logged = 0;
   int container_particle = -1;
   std::string displacement_reason;
   auto check_displacements = [&](double time, double step, double smallest, const char* after) {
@@ -534,8 +537,10 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
         ++intact;
     const std::string what = fmt::format(
         "after the {} solve particle {} (at ({:.4g}, {:.4g}) m) moved {:.3g} m, more than half "
-        "the domain; it keeps {} intact bond(s)",
-        after, worst, pk.x[worst], pk.y[worst], umax, intact);
+        "the domain; it keeps {} intact bond(s) and is {}",
+        after, worst, pk.x[worst], pk.y[worst], umax, intact,
+        loose_cache[worst] ? "broken loose (no intact path to held rock, no fluid force)"
+                           : "held by the rock");
     if (step <= smallest)
       throw common::RunError(fmt::format(
           "t = {:.6g} s: {}; the mechanics lost its equilibrium even at the smallest time step "
@@ -553,8 +558,6 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
   // loose grain is carried by the fluid and carries no load: it takes no fluid force.
   // Recomputed at every call (one pass over the bonds; a cache keyed by the number of
   // breaks went stale when a rejected step was redone with other breaks).
-  std::vector<char> loose_cache(m.particles(), 0);
-  long loose_count_logged = 0;
   auto loose_particles = [&]() -> const std::vector<char>& {
     const int n = m.particles();
     common::DisjointSets pieces(n);
