@@ -556,8 +556,18 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
   // difference across a loose grain would send it metres away (measured: a 21 000-disc
   // six-cluster run reached a throat conductance of 4e38 and a singular flow matrix). A
   // loose grain is carried by the fluid and carries no load: it takes no fluid force.
-  // Recomputed at every call (one pass over the bonds; a cache keyed by the number of
-  // breaks went stale when a rejected step was redone with other breaks).
+  // It is held loosely where it broke loose instead: a tether of kLooseTether times the
+  // mean bond stiffness. Contacts are frictionless, so a loose disc slides along them with
+  // only the weak anchor against it (measured: a 41 213-disc six-cluster run threw a loose
+  // disc 128 m at t = 78.7 s, at every step down to the smallest; 1e5 times that anchor
+  // makes it 1.3 mm). A stiff tether turns loose rock into fixed obstacles (measured on
+  // the sequential-stage block of stability_wells, fixed shut-in: at 1 bond stiffness a
+  // burst broke 500 bonds and left 191 discs loose; at 1e-2, 1e-3, 1e-4 and 1e-5 the runs
+  // broke 60-125 bonds with 5-16 loose, like the anchor alone). Recomputed at every call
+  // (one pass over the bonds; a cache keyed by the number of breaks went stale when a
+  // rejected step was redone with other breaks); a rejected step drops its tethers.
+  constexpr double kLooseTether = 1e-4;
+  std::vector<char> loose_tethered(m.particles(), 0);
   auto loose_particles = [&]() -> const std::vector<char>& {
     const int n = m.particles();
     common::DisjointSets pieces(n);
@@ -567,7 +577,8 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
     std::vector<int> size(n, 0);
     std::vector<char> held(n, 0);
     for (int i = 0; i < n; ++i) ++size[find(i)];
-    for (const Tether& t : m.tethers) held[find(t.dof / 3)] = 1;
+    for (const Tether& t : m.tethers)
+      if (!loose_tethered[t.dof / 3]) held[find(t.dof / 3)] = 1;
     int largest = 0;
     for (int i = 0; i < n; ++i)
       if (size[i] > size[largest]) largest = i;
@@ -576,9 +587,16 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
     for (int i = 0; i < n; ++i) {
       loose_cache[i] = !held[find(i)];
       count += loose_cache[i];
+      if (loose_cache[i] && !loose_tethered[i]) {
+        loose_tethered[i] = 1;
+        const double loose_k = kLooseTether * m.mean_kn();
+        const double r2 = pk.r[i] * pk.r[i];
+        for (int d = 0; d < 3; ++d)
+          m.tethers.push_back({3 * i + d, u[3 * i + d], (d == 2 ? r2 : 1.0) * loose_k});
+      }
     }
     if (count > loose_count_logged) {
-      spdlog::info("{} particle(s) broken loose: they take no fluid force", count);
+      spdlog::info("{} particle(s) broken loose: no fluid force, weakly tethered", count);
       loose_count_logged = count;
     }
     r.loose_particles = count;
@@ -620,6 +638,8 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
     const std::vector<std::int8_t> break_mode_start = m.break_mode;
     const std::size_t events_start = r.events.size();
     const bool contacts_start = m.contacts_enabled;
+    const std::size_t tethers_start = m.tethers.size();
+    const std::vector<char> loose_tethered_start = loose_tethered;
     bool rejected = false;
     std::string reject_reason;
     std::vector<double> p_mech = p_start;
@@ -739,6 +759,8 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
       m.break_time = break_time_start;
       m.break_mode = break_mode_start;
       m.contacts_enabled = contacts_start;
+      m.tethers.resize(tethers_start);
+      loose_tethered = loose_tethered_start;
       r.events.resize(events_start);
       u = u_start;
       update_apertures(m, u_start, *lat, throat_bond, wet_pores);

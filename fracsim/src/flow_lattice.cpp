@@ -732,6 +732,30 @@ StepStats FlowSolver::solve(double dt) {
     for (int k : free_pores_)
       if (const int g = group_[k]; g >= 0) p[k] = sw[g] > 0 ? sp[g] / sw[g] : pm[g] / count[g];
   }
+  // Mass balance of the step, each term from its own definition (volumes; rates when
+  // steady).
+  auto balance_of = [&](const std::vector<double>& pr) {
+    const double tau = dt > 0 ? dt : 1.0;
+    MassBalance mb;
+    for (int k : free_pores_) {
+      mb.injected += q_[k] * tau;
+      if (dt > 0) {
+        mb.stored += L.storage(k) * (pr[k] - p_[k]);
+        mb.fracture += L.fracture_volume(k) - vfrac_ref_[k];
+      }
+    }
+    for (int t = 0; t < L.throats(); ++t) {
+      const Throat& th = L.throat(t);
+      const bool fa = fixed_[th.a], fb = fixed_[th.b];
+      if (fa == fb) continue;
+      const double f = L.conductance(t) * (pr[th.a] - pr[th.b]) * tau;  // a -> b
+      mb.leaked += fb ? f : -f;
+      mb.throughput += std::abs(f);
+    }
+    for (int k = 0; k < L.pores(); ++k) mb.in_place += L.storage(k) * std::abs(pr[k]);
+    mb.in_place += L.total_fracture_volume();
+    return mb;
+  };
   if (n > 0) {
     if (factored_dt_inv_ != dt_inv) {
       factorize(dt_inv);
@@ -783,10 +807,15 @@ StepStats FlowSolver::solve(double dt) {
     double rel = 0;
     if (stale_ == 0) {
       refine(opt_.refinement_steps, rel);
-    } else if (!refine(std::max(opt_.refinement_steps, 40), rel) || rel > 1e-8) {
-      // The stale factor stagnated above 1e-8 of the flux scale or ran out of solves
-      // (measured: 6 of 1 270 passes on the six-cluster scene at 10 303 discs): exact
-      // factor, from the start.
+    } else if (!refine(std::max(opt_.refinement_steps, 40), rel) || rel > 1e-8 ||
+               balance_of(p).relative_error() > 1e-9) {
+      // The stale factor stagnated above 1e-8 of the flux scale, ran out of solves
+      // (measured: 6 of 1 270 passes on the six-cluster scene at 10 303 discs) or left
+      // the step's mass balance above 1e-9: exact factor, from the start. The residual
+      // test alone is not enough: its scale is the largest first residual, often the new
+      // fracture volume over dt, far above the pump rate, and the balance sums the
+      // residuals of every pore (measured: 2.7e-7 on a sequential-stage block whose burst
+      // broke 500 bonds, 1e-11 with the exact factor).
       st.stale_fallback = true;
       factorize(dt_inv);
       st.refactored = true;
@@ -799,27 +828,7 @@ StepStats FlowSolver::solve(double dt) {
   for (double v : p)
     if (!std::isfinite(v)) throw common::RunError("flow solve produced a non-finite pressure");
 
-  // Mass balance of the step, each term from its own definition (volumes; rates when
-  // steady).
-  const double tau = dt > 0 ? dt : 1.0;
-  MassBalance mb;
-  for (int k : free_pores_) {
-    mb.injected += q_[k] * tau;
-    if (dt > 0) {
-      mb.stored += L.storage(k) * (p[k] - p_[k]);
-      mb.fracture += L.fracture_volume(k) - vfrac_ref_[k];
-    }
-  }
-  for (int t = 0; t < L.throats(); ++t) {
-    const Throat& th = L.throat(t);
-    const bool fa = fixed_[th.a], fb = fixed_[th.b];
-    if (fa == fb) continue;
-    const double f = L.conductance(t) * (p[th.a] - p[th.b]) * tau;  // a -> b
-    mb.leaked += fb ? f : -f;
-    mb.throughput += std::abs(f);
-  }
-  for (int k = 0; k < L.pores(); ++k) mb.in_place += L.storage(k) * std::abs(p[k]);
-  mb.in_place += L.total_fracture_volume();
+  const MassBalance mb = balance_of(p);
   st.balance = mb;
   total_.injected += mb.injected;
   total_.stored += mb.stored;

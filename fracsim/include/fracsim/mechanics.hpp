@@ -77,7 +77,7 @@ class Model {
   // Broken pairs push back when closer than their stress-free length; off until the first
   // bond is broken, so an intact rock does no contact search (DESIGN 3.7).
   bool contacts_enabled = false;
-  std::vector<Tether> tethers;  // set before the first solve
+  std::vector<Tether> tethers;  // the direct solver refactors when their number changes
   // Displacement the failure criterion measures from (mechanics.failure_strain: induced:
   // the in-situ state); empty: from the stress-free packing.
   Eigen::VectorXd failure_reference;
