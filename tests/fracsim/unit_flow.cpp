@@ -298,6 +298,34 @@ TEST(FlowSolver, StaleFactorAgreesWithExactFactor) {
   EXPECT_LE(refactored, exact_refactored - 10);
 }
 
+// The fallback of the stale factor: with a tolerance so loose that every change stays out
+// of the factor, a crack whose conductance jumps 1000x per step leaves the refinement
+// without contraction; the step must notice, refactor exactly from the start pressures and
+// give the exact pressures and a balance at round-off.
+TEST(FlowSolver, StaleFactorFallsBackToAnExactOne) {
+  FlowSolverOptions stale, exact;
+  stale.stale_tolerance = 1e12;
+  CrackPair c(stale, exact);
+  FlowLattice& L = c.L;
+  const std::vector<int>& crack = c.crack;
+  FlowSolver &a = c.a, &b = c.b;
+  ASSERT_GT(crack.size(), 10u);
+  for (int t : crack) L.set_aperture(t, 1e-5);
+  a.step(10.0), b.step(10.0);
+  int fallbacks = 0;
+  for (int n = 1; n <= 3; ++n) {
+    for (int t : crack) L.set_aperture(t, L.aperture(t) * 10);  // 1e3 in conductance
+    const StepStats sa = a.step(10.0), sb = b.step(10.0);
+    fallbacks += sa.stale_fallback;
+    std::printf("step %d: stale entries %d, fallback %d, refinements %d\n", n, sa.stale_entries,
+                sa.stale_fallback, sa.refinements);
+    EXPECT_EQ(sb.stale_fallback, false);
+    EXPECT_LE(relative_pressure_difference(a, b), fracpipe::tol::kFactorAgreement) << "step " << n;
+    EXPECT_LT(sa.balance.relative_error(), fracpipe::tol::kMassBalance) << "step " << n;
+  }
+  EXPECT_EQ(fallbacks, 3);
+}
+
 // Closed domain: everything injected is stored (compressed) or fills the fracture.
 TEST(FlowSolver, ClosedDomainStoresInjection) {
   FlowParams fp;
