@@ -612,7 +612,18 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
       wet_pores.insert(wet_pores.end(), wr.wall_pores.begin(), wr.wall_pores.end());
   }
   update_apertures(m, u, *lat, throat_bond, wet_pores);
-  fs.set_pressure(std::vector<double>(lat->pores(), 0.0));
+  {
+    // Pores start at 0, those of a crack filled before pumping at its fluid pressure.
+    std::vector<double> p0(lat->pores(), 0.0);
+    for (const CrackResult& cr : r.cracks)
+      if (cr.crack.fluid_pressure > 0)
+        for (const CrackCut& cut : cr.cuts)
+          if (const int th = lat->throat_of_bond(cut.bond); th >= 0) {
+            p0[lat->throat(th).a] = cr.crack.fluid_pressure;
+            p0[lat->throat(th).b] = cr.crack.fluid_pressure;
+          }
+    fs.set_pressure(p0);
+  }
 
   const Eigen::VectorXd f_mech = m.f_ext;  // crack pressures, if any (held constant)
   double t = 0, dt = std::min(scene.time_step, scene.end_time);

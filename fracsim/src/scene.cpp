@@ -143,6 +143,11 @@ const common::Schema& scene_schema() {
     s.quantity("cracks[].pressure", kPressure, "0 MPa",
                "Internal pressure on the faces (no flow computed), ramped over load.steps.")
         .min = 0;
+    s.quantity("cracks[].fluid_pressure", kPressure, "0 MPa",
+               "Injection runs: initial pressure of the fluid in the crack's pores (a notch "
+               "filled before pumping, e.g. at the closure stress so a confined notch is open "
+               "to the fluid from the start); the other pores start at 0.")
+        .min = 0;
     auto& co = s.number("cracks[].cohesion", 0.0, "Strength factor of the cut bonds; 0: open.");
     co.min = 0;
     co.max = 0;  // only open cracks are modelled so far (natural fractures: later issue)
@@ -331,6 +336,7 @@ Scene from_config(const common::Config& c) {
     cr.half_length = 0.5 * c.quantity(pre + "length");
     cr.angle = c.quantity(pre + "angle");
     cr.pressure = c.quantity(pre + "pressure");
+    cr.fluid_pressure = c.quantity(pre + "fluid_pressure");
     cr.cohesion = c.number(pre + "cohesion");
     for (double sgn : {-1.0, 1.0}) {
       const double ex = cr.cx + sgn * cr.half_length * cr.tx();

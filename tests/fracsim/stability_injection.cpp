@@ -98,3 +98,38 @@ TEST(Injection, ViscosityDominatedNotchRunsToTheEnd) {
       r.events.size(), r.mechanics_solves, r.mechanics_passes, r.relaxation_fallbacks,
       *std::max_element(r.wellbores[0].pressure.begin(), r.wellbores[0].pressure.end()) / 1e6);
 }
+
+// A notch filled before pumping (cracks[].fluid_pressure) at the closure stress of a
+// confined block: the fluid is there from the start, the notch neither opens nor closes,
+// and a trickle of injection raises the pressure from S by what the crack's pores store
+// (measured: 5.00006 MPa after the first 0.1 s step, 5.0002 after 1 s; the unfilled notch
+// starts from 0 and reaches 3.4e-4 MPa).
+TEST(Injection, FilledNotchStartsAtItsFluidPressure) {
+  std::string text = common::read_file(FRACPIPE_SOURCE_DIR "/cases/verification/kgd_small.yaml");
+  auto replace = [&](const std::string& from, const std::string& to) {
+    const std::size_t at = text.find(from);
+    ASSERT_NE(at, std::string::npos) << from;
+    text.replace(at, from.size(), to);
+  };
+  replace("pressure: 0 MPa}", "pressure: 0 MPa, fluid_pressure: 5 MPa}");
+  replace("rate: 1.0e-5 m^3/s", "rate: 1.0e-9 m^3/s");
+  replace("time: {end: 200 s, step: 1 s, max_step: 5 s}",
+          "time: {end: 1 s, step: 0.1 s, max_step: 0.1 s}\n"
+          "stress: {s_hmin: 5 MPa, s_hmax: 5 MPa}");
+  Scene s = parse_scene(text, "kgd_small.yaml (filled)");
+  RunOptions o;
+  o.cache_dir = "-";
+  o.quiet = true;
+  const RunResult r = simulate(s, o);
+  ASSERT_EQ(r.wellbores.size(), 1u);
+  const std::vector<double>& p = r.wellbores[0].pressure;
+  ASSERT_EQ(p.size(), 10u);
+  // Within 1e-4 of S at the first step; then rising, never above S by more than 1e-3.
+  EXPECT_NEAR(p.front(), 5e6, 5e2);
+  for (std::size_t k = 1; k < p.size(); ++k) {
+    EXPECT_GT(p[k], p[k - 1]) << k;
+    EXPECT_LT(p[k], 5e6 * (1 + 1e-3)) << k;
+  }
+  EXPECT_EQ(r.events.size(), 0u);
+  EXPECT_LE(r.max_mass_balance_error, 1e-8);
+}

@@ -10,12 +10,13 @@
 namespace fracsim {
 
 struct Crack {
-  double cx = 0, cy = 0;   // centre (m)
-  double half_length = 1;  // a (m)
-  double angle = 0;        // from the x axis (rad)
-  double pressure = 0;     // internal pressure (Pa)
-  double cohesion = 0;     // strength factor of the cut bonds; 0: open
-  double tx() const;       // unit tangent
+  double cx = 0, cy = 0;      // centre (m)
+  double half_length = 1;     // a (m)
+  double angle = 0;           // from the x axis (rad)
+  double pressure = 0;        // internal pressure (Pa)
+  double fluid_pressure = 0;  // initial pore pressure of the fluid filling it (Pa), injection runs
+  double cohesion = 0;        // strength factor of the cut bonds; 0: open
+  double tx() const;          // unit tangent
   double ty() const;
 };
 
