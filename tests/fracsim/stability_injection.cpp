@@ -7,6 +7,8 @@
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "common/fs.hpp"
 #include "fracsim/run.hpp"
@@ -26,6 +28,20 @@ RunResult run_case(const std::string& time_line = "") {
   RunOptions o;
   o.cache_dir = "-";
   return simulate(s, o);
+}
+
+// cases/verification/kgd_small.yaml with each `from` replaced by its `to` (each must occur).
+std::string kgd_small_with(const std::vector<std::pair<std::string, std::string>>& edits) {
+  std::string text = common::read_file(FRACPIPE_SOURCE_DIR "/cases/verification/kgd_small.yaml");
+  for (const auto& [from, to] : edits) {
+    const std::size_t at = text.find(from);
+    if (at == std::string::npos) {
+      ADD_FAILURE() << "kgd_small.yaml has no '" << from << "'";
+      continue;
+    }
+    text.replace(at, from.size(), to);
+  }
+  return text;
 }
 }  // namespace
 
@@ -70,16 +86,11 @@ TEST(Injection, HugeTimeStepStaysFiniteAndConserving) {
 // its end, finite and conserving. Measured: this scene ran through before the refinement
 // too; with a 10 ms step cap it needed 17 relaxation fallbacks before, 13 with it.
 TEST(Injection, ViscosityDominatedNotchRunsToTheEnd) {
-  std::string text = common::read_file(FRACPIPE_SOURCE_DIR "/cases/verification/kgd_small.yaml");
-  auto replace = [&](const std::string& from, const std::string& to) {
-    const std::size_t at = text.find(from);
-    ASSERT_NE(at, std::string::npos) << from;
-    text.replace(at, from.size(), to);
-  };
-  replace("viscosity: 0.1 cP", "viscosity: 1000 cP");
-  replace("rate: 1.0e-5 m^3/s", "rate: 0.026 m^3/s");
-  replace("time: {end: 200 s, step: 1 s, max_step: 5 s}",
-          "time: {end: 0.12 s, step: 0.001 s, max_step: 0.005 s}");
+  const std::string text =
+      kgd_small_with({{"viscosity: 0.1 cP", "viscosity: 1000 cP"},
+                      {"rate: 1.0e-5 m^3/s", "rate: 0.026 m^3/s"},
+                      {"time: {end: 200 s, step: 1 s, max_step: 5 s}",
+                       "time: {end: 0.12 s, step: 0.001 s, max_step: 0.005 s}"}});
   Scene s = parse_scene(text, "kgd_small.yaml (viscous)");
   RunOptions o;
   o.cache_dir = "-";
@@ -105,17 +116,12 @@ TEST(Injection, ViscosityDominatedNotchRunsToTheEnd) {
 // (measured: 5.00006 MPa after the first 0.1 s step, 5.0002 after 1 s; the unfilled notch
 // starts from 0 and reaches 3.4e-4 MPa).
 TEST(Injection, FilledNotchStartsAtItsFluidPressure) {
-  std::string text = common::read_file(FRACPIPE_SOURCE_DIR "/cases/verification/kgd_small.yaml");
-  auto replace = [&](const std::string& from, const std::string& to) {
-    const std::size_t at = text.find(from);
-    ASSERT_NE(at, std::string::npos) << from;
-    text.replace(at, from.size(), to);
-  };
-  replace("pressure: 0 MPa}", "pressure: 0 MPa, fluid_pressure: 5 MPa}");
-  replace("rate: 1.0e-5 m^3/s", "rate: 1.0e-9 m^3/s");
-  replace("time: {end: 200 s, step: 1 s, max_step: 5 s}",
-          "time: {end: 1 s, step: 0.1 s, max_step: 0.1 s}\n"
-          "stress: {s_hmin: 5 MPa, s_hmax: 5 MPa}");
+  const std::string text =
+      kgd_small_with({{"pressure: 0 MPa}", "pressure: 0 MPa, fluid_pressure: 5 MPa}"},
+                      {"rate: 1.0e-5 m^3/s", "rate: 1.0e-9 m^3/s"},
+                      {"time: {end: 200 s, step: 1 s, max_step: 5 s}",
+                       "time: {end: 1 s, step: 0.1 s, max_step: 0.1 s}\n"
+                       "stress: {s_hmin: 5 MPa, s_hmax: 5 MPa}"}});
   Scene s = parse_scene(text, "kgd_small.yaml (filled)");
   RunOptions o;
   o.cache_dir = "-";
