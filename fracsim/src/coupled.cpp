@@ -632,6 +632,8 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
   double injected_total = 0, stored_total = 0, fracture_total = 0, leaked_total = 0;
   common::Progress progress("time step", -1);
   FixedPointAccelerator accel(scene.coupling_acceleration, scene.coupling_relaxation);
+  double burst_time = -1;  // start of the step last cut for too many breaks, and how often
+  int burst_cuts = 0;
   while (t < scene.end_time * (1 - 1e-12)) {
     if (switch_stages(t)) dt = std::min(dt, scene.time_step);  // start a stage gently
     dt = std::min(dt, next_event(t) - t);
@@ -651,7 +653,7 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
     const bool contacts_start = m.contacts_enabled;
     const std::size_t tethers_start = m.tethers.size();
     const std::vector<char> loose_tethered_start = loose_tethered;
-    bool rejected = false;
+    bool rejected = false, burst_step = false;
     std::string reject_reason;
     std::vector<double> p_mech = p_start;
     StepStats ss;
@@ -691,6 +693,7 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
           r.flow_rank1_columns += ss.rank1_updates;
           r.flow_refinements += ss.refinements;
           r.flow_stale_fallbacks += ss.stale_fallback;
+          r.flow_extra_refinements += ss.extra_refinement;
           for (WellRt& wr : wells)
             for (ClusterRt& c : wr.clusters) c.taken = cluster_inflow(wr, c, p_start, dt);
         }
@@ -745,11 +748,32 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
         }
       }
       if (static_cast<long>(r.events.size() - events_start) > scene.max_breaks_per_time_step &&
-          dt > min_dt) {
-        rejected = true;  // too much failure in one step: redo it shorter
-        reject_reason =
-            fmt::format("more than {} bonds broke in one step", scene.max_breaks_per_time_step);
-        break;
+          !burst_step) {
+        // Too much failure in one step: redo it shorter, so the fluid follows the crack.
+        // Unless the failure does not shrink with the step: an unstable burst, a cascade
+        // of breaks at the pressure the step starts with. Cut to the smallest step, such a
+        // burst crawled on at a few breaks per 1e-6 s step (measured: the 41 213-disc
+        // six-cluster scene at t = 83.95 s, 12 cuts in 20 minutes). After three cuts at
+        // the same time (the step 64x shorter), or with the step below 1e-2 of
+        // time.step, the step is kept and breaks on round by round, the flow re-solved
+        // between rounds (at most max_breaks_per_step bonds each).
+        const bool burst =
+            (burst_time == t && burst_cuts >= 3) || dt <= 1e-2 * scene.time_step || dt <= min_dt;
+        if (burst) {
+          burst_step = true;
+          ++r.unstable_bursts;
+          spdlog::info(
+              "t = {:.4g} s: more than {} bonds broke in a step of {:.3g} s after {} cuts: an "
+              "unstable burst, kept",
+              t + dt, scene.max_breaks_per_time_step, dt, burst_time == t ? burst_cuts : 0);
+        } else {
+          burst_cuts = burst_time == t ? burst_cuts + 1 : 1;
+          burst_time = t;
+          rejected = true;
+          reject_reason =
+              fmt::format("more than {} bonds broke in one step", scene.max_breaks_per_time_step);
+          break;
+        }
       }
       if (!bs.last.converged) {
         if (dt <= min_dt)

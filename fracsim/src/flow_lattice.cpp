@@ -805,8 +805,16 @@ StepStats FlowSolver::solve(double dt) {
       return false;
     };
     double rel = 0;
+    // The exact factor too refines on when the step's balance is not yet at round-off
+    // (measured: 5e-9 in a block shattered by 1000 s steps, conductances 1e12 apart).
+    auto refine_exact = [&] {
+      if (!refine(opt_.refinement_steps, rel) || balance_of(p).relative_error() > 1e-10) {
+        ++st.extra_refinement;
+        refine(20, rel);
+      }
+    };
     if (stale_ == 0) {
-      refine(opt_.refinement_steps, rel);
+      refine_exact();
     } else if (!refine(std::max(opt_.refinement_steps, 40), rel) || rel > 1e-8 ||
                balance_of(p).relative_error() > 1e-9) {
       // The stale factor stagnated above 1e-8 of the flux scale, ran out of solves
@@ -821,7 +829,7 @@ StepStats FlowSolver::solve(double dt) {
       st.refactored = true;
       st.stale_entries = 0;
       p = p0;
-      refine(opt_.refinement_steps, rel);
+      refine_exact();
     }
     cholmod_free_dense(&B, &C.c);
   }

@@ -470,6 +470,7 @@ RunResult simulate(const Scene& scene, const RunOptions& opt) {
     j["mass_balance_cumulative_relative_error"] = r.cumulative_mass_balance_error;
     j["flow_steps"] = r.flow_steps;
     j["time_step_cuts"] = r.time_step_cuts;
+    j["unstable_bursts"] = r.unstable_bursts;
     j["coupling_passes"] = r.coupling_passes;  // flow solve + mechanics solve pairs
     j["loose_particles"] = r.loose_particles;  // no fluid force: no intact path to held rock
     j["relaxation_fallbacks"] = r.relaxation_fallbacks;
@@ -479,7 +480,8 @@ RunResult simulate(const Scene& scene, const RunOptions& opt) {
     j["flow_rank1_columns"] = r.flow_rank1_columns;      // factor updates instead
     j["flow_refinements"] = r.flow_refinements;          // refinement solves
     j["flow_stale_fallbacks"] = r.flow_stale_fallbacks;  // stale factor failed: refactored
-    j["coupling_fallbacks"] = r.coupling_fallbacks;      // IQN-ILS passes that relaxed instead
+    j["flow_extra_refinements"] = r.flow_extra_refinements;  // balance above 1e-10: refined on
+    j["coupling_fallbacks"] = r.coupling_fallbacks;          // IQN-ILS passes that relaxed instead
     j["end_time_s"] = r.end_time;
     j["stop_reason"] = r.stop_reason.empty() ? "end of the scene's time" : r.stop_reason;
   }

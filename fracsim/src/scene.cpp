@@ -261,8 +261,11 @@ const common::Schema& scene_schema() {
     auto& tm = s.quantity("time.max_step", common::dim::kTime, "10 s", "Largest time step.");
     tm.min = 0;
     tm.min_exclusive = true;
-    auto& tb = s.integer("time.max_breaks_per_step", 50,
-                         "Cut the time step when more bonds break in one step.");
+    auto& tb =
+        s.integer("time.max_breaks_per_step", 50,
+                  "Cut the time step when more bonds break in one step; after three cuts at the "
+                  "same time, or below 1e-2 of time.step, the step is kept as an unstable "
+                  "burst (summary unstable_bursts).");
     tb.min = 1;
     s.boolean("time.stop_at_boundary", false,
               "End the run when a fracture joined to the fluid reaches a particle touching the "

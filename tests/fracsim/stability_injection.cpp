@@ -139,3 +139,26 @@ TEST(Injection, FilledNotchStartsAtItsFluidPressure) {
   EXPECT_EQ(r.events.size(), 0u);
   EXPECT_LE(r.max_mass_balance_error, 1e-8);
 }
+
+// An unstable burst: the viscous notch with at most 5 breaks per step. Where the breaks do
+// not shrink with the step (a cascade at the step's starting pressure), the step is kept
+// after three cuts at the same time or below 1e-2 of time.step, instead of crawling on at
+// the smallest step (measured: 59 breaks, 2 bursts kept, 17 cuts, 88 steps, 14 s).
+TEST(Injection, UnstableBurstIsKeptInsteadOfCrawling) {
+  const std::string text = kgd_small_with(
+      {{"viscosity: 0.1 cP", "viscosity: 1000 cP"},
+       {"rate: 1.0e-5 m^3/s", "rate: 0.026 m^3/s"},
+       {"time: {end: 200 s, step: 1 s, max_step: 5 s}",
+        "time: {end: 0.12 s, step: 0.001 s, max_step: 0.005 s, max_breaks_per_step: 5}"}});
+  Scene s = parse_scene(text, "kgd_small.yaml (burst)");
+  RunOptions o;
+  o.cache_dir = "-";
+  o.quiet = true;
+  const RunResult r = simulate(s, o);
+  EXPECT_NEAR(r.end_time, 0.12, 1e-9);
+  EXPECT_GE(r.unstable_bursts, 1);
+  EXPECT_LT(r.flow_steps, 200);  // 88 measured; crawling at 1e-9 s steps would not end
+  EXPECT_LE(r.max_mass_balance_error, 1e-8);
+  for (double v : r.wellbores.at(0).pressure) ASSERT_TRUE(std::isfinite(v));
+  EXPECT_EQ(r.summary["unstable_bursts"].get<long>(), r.unstable_bursts);
+}

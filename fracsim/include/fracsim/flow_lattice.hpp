@@ -188,6 +188,7 @@ struct StepStats {
   int refinements = 0;          // iterative-refinement solves
   int stale_entries = 0;        // changes left out of the factor (FlowSolverOptions)
   bool stale_fallback = false;  // the stale factor did not converge: refactored
+  int extra_refinement = 0;     // the exact factor's balance needed more refinement
 };
 
 class FlowSolver {

@@ -68,15 +68,17 @@ struct RunResult {
   double max_mass_balance_error = 0;  // largest per-step relative error
   double cumulative_mass_balance_error = 0;
   long flow_steps = 0, time_step_cuts = 0, coupling_passes = 0;
-  long loose_particles = 0;       // broken loose (no intact path to a held piece) at the end
-  long relaxation_fallbacks = 0;  // mechanics solves the relaxation solver had to finish
-  long mechanics_solves = 0;      // equilibrium solves in the coupled run
-  long mechanics_passes = 0;      // their factor solves (active-set passes and refinements)
-  long flow_factorizations = 0;   // numeric factorisations of the flow matrix
-  long flow_rank1_columns = 0;    // rank-1 factor updates applied instead
-  long flow_refinements = 0;      // iterative-refinement solves of the flow
-  long flow_stale_fallbacks = 0;  // solves the stale factor could not finish (refactored)
-  long coupling_fallbacks = 0;    // coupling passes where IQN-ILS fell back to relaxation
+  long unstable_bursts = 0;  // steps kept although too many bonds broke (time.max_breaks_per_step)
+  long loose_particles = 0;  // broken loose (no intact path to a held piece) at the end
+  long relaxation_fallbacks = 0;    // mechanics solves the relaxation solver had to finish
+  long mechanics_solves = 0;        // equilibrium solves in the coupled run
+  long mechanics_passes = 0;        // their factor solves (active-set passes and refinements)
+  long flow_factorizations = 0;     // numeric factorisations of the flow matrix
+  long flow_rank1_columns = 0;      // rank-1 factor updates applied instead
+  long flow_refinements = 0;        // iterative-refinement solves of the flow
+  long flow_stale_fallbacks = 0;    // solves the stale factor could not finish (refactored)
+  long flow_extra_refinements = 0;  // exact-factor solves refined on for their balance
+  long coupling_fallbacks = 0;      // coupling passes where IQN-ILS fell back to relaxation
   double end_time = 0;
   std::string stop_reason;  // why the run ended before the scene's end time ("" if it did not)
   double final_residual = 0;
