@@ -32,6 +32,12 @@
 // 0.5 by 4.3 deg, under the 5 deg threshold; the two turned fractures 10.9 and 14.5 m
 // long), seed 13 1.4 / 7.7 (passes). Viscosity and sequential tests unchanged: 3 clusters
 // 21.0 m against 4 clusters 15.2 m; second tip 20.76 m (fixed) against 4.66 m (free).
+// REMEASURED 2026-12-18, later (loose pieces weakly tethered, unstable bursts kept, the
+// flow balance refined; both cores busy, 20 min for the six scenes): 40 ft 1.8 / 6.9
+// (-3.2, -0.3 / -7.1, -6.7), 60 ft 3.9 / 4.8 (+4.7, +3.1 / +6.9, +2.6), 80 ft 20.7 / 5.0
+// (+3.7, +37.8 / +1.4, +8.6): 0.9 above 0.5 at every spacing only by 0.9-5.1 deg and the
+// spacing trend at 0.9 gone (6.9, 4.8, 5.0): FAILS at 40, 60 and 80 ft. Viscosity: 4
+// clusters 15.2 m (10 cP) against 4 clusters 14.4 m (800 cP), passes; sequential as before.
 #include <gtest/gtest.h>
 
 #include <cmath>
