@@ -152,7 +152,6 @@ TEST(MapperStability, FractureThroughCellCorners) {
 }
 
 TEST(MapperStability, FractureShorterThanACell) {
-  const auto g = spec();
   map_checked({seg(10.2, 10.1, 10.3, 10.15, 1e-3)}, "inside one cell");
   // Ends a hair (1e-12 m) past a face: a zero-length piece in the next cell.
   map_checked({seg(10.5, 10.1, 11.0 + 1e-12, 10.1, 1e-3)}, "a hair past a face");
