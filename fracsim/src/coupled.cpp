@@ -559,8 +559,9 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
   // It is held loosely where it broke loose instead: a tether of kLooseTether times the
   // mean bond stiffness. Contacts are frictionless, so a loose disc slides along them with
   // only the weak anchor against it (measured: a 41 213-disc six-cluster run threw a loose
-  // disc 128 m at t = 78.7 s, at every step down to the smallest; 1e5 times that anchor
-  // makes it 1.3 mm). A stiff tether turns loose rock into fixed obstacles (measured on
+  // disc 128 m at t = 78.7 s, at every step down to the smallest; the same force against
+  // 1e5 times that anchor would move it 1.3 mm, an estimate, not measured). A stiff tether
+  // turns loose rock into fixed obstacles (measured on
   // the sequential-stage block of stability_wells, fixed shut-in: at 1 bond stiffness a
   // burst broke 500 bonds and left 191 discs loose; at 1e-2, 1e-3, 1e-4 and 1e-5 the runs
   // broke 60-125 bonds with 5-16 loose, like the anchor alone). Recomputed at every call
