@@ -197,6 +197,18 @@ TEST(Outputs, QuickstartFolderIsCompleteAndReadable) {
   for (const char* e : {"mechanics", "in_situ_stress", "flow", "wells"})
     EXPECT_NE(std::find(effects.begin(), effects.end(), e), effects.end()) << e;
   EXPECT_GT(j.at("timing_s").value("total", 0.0), 0.0);
+  // Every key, and every key of a fracture entry, is described in docs/fracsim-output.md.
+  {
+    const std::string doc = slurp(fs::path(FRACPIPE_SOURCE_DIR) / "docs" / "fracsim-output.md");
+    for (const auto& [key, value] : j.items())
+      EXPECT_NE(doc.find("`" + key + "`"), std::string::npos)
+          << "summary.json key " << key << " is not in docs/fracsim-output.md";
+    ASSERT_TRUE(j.contains("fractures"));
+    for (const auto& f : j["fractures"])
+      for (const auto& [key, value] : f.items())
+        EXPECT_NE(doc.find("`" + key + "`"), std::string::npos)
+            << "fractures[] key " << key << " is not in docs/fracsim-output.md";
+  }
 
   // result.h5 root attributes (C++ reader).
   {
