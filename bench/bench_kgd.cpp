@@ -115,6 +115,8 @@ int main(int argc, char** argv) {
       {"exact", "flow stale_factor 0 (every change into the factor; 0.1 is the default)", "",
        ", stale_factor: 0", "5"},
       {"stale03", "flow stale_factor 0.3", "", ", stale_factor: 0.3", "5"},
+      {"relax1", "coupling relaxation 1 (the quasi-Newton's first step unrelaxed; 0.5 default)", "",
+       ", coupling: {relaxation: 1.0}", "5"},
       {"dt20", "max_step 20 s", "", "", "20"}};
   std::ofstream out(csv);
   out << "run,knob,steps,breaks,wall_s,mean_abs_a_err,mean_abs_p_err,max_abs_a_err,"

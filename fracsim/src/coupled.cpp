@@ -659,7 +659,7 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
     std::vector<double> p_mech = p_start;
     StepStats ss;
     BreakStats bs;
-    int passes = 0;
+    int passes = 0, unconverged = 0;
     auto apply_fluid_forces = [&](const std::vector<double>& pr) {
       const std::vector<double> ff = lat->fluid_forces(pr);
       m.f_ext = f_mech;
@@ -671,7 +671,10 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
       }
     };
     for (int round = 0;; ++round) {
-      double change = 0;
+      double change = 0, best_change = HUGE_VAL;
+      int best_it = 0, iterations = 0;
+      bool stalled = false;
+      std::vector<double> history;  // the pressure change of each iteration of this round
       // Each round (after breaks) is a new fixed point: the history of the last one misleads
       // (measured, benchmarks section 4: keeping it left 9 steps unconverged where none
       // were, and a run lost its equilibrium when kept across steps).
@@ -705,6 +708,10 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
           den += p_new[k] * p_new[k];
         }
         change = den > 0 ? std::sqrt(num / den) : std::sqrt(num);
+        if (change < best_change) {
+          best_change = change;
+          best_it = it + 1;
+        }
         // Fixed point p_mech = F(p_mech): the next pressure for the mechanics from the
         // flow's answer and the step's history (flow.coupling.acceleration).
         accel.next(p_mech, p_new);
@@ -725,17 +732,33 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
               fmt::format("mechanics did not converge (relative residual {:.3g})", st.residual);
           break;
         }
+        ++iterations;
+        history.push_back(change);
         if (change < scene.coupling_tolerance) break;
+        // Stalled (coupling_stalled: from iteration 15 on, the last 8 iterations have not
+        // halved the smallest change before them): the round stops as at the cap. Such a
+        // round (a burst of breaks whose fixed point the iteration does not find) otherwise
+        // ran to the cap. Counted on the iteration trace of the six-cluster scene at 21 027
+        // discs: the rule saves 618 of its 4 891 passes and stops none of the 410 rounds
+        // that converged (those that converged late, at 21-29 iterations, still improved).
+        if (coupling_stalled(history)) {
+          stalled = true;
+          break;
+        }
       }
       if (!reject_reason.empty()) {
         rejected = true;
         break;
       }
-      if (change >= scene.coupling_tolerance)
+      if (change >= scene.coupling_tolerance) {
+        ++unconverged;
         spdlog::warn(
-            "t = {:.4g} s: flow-mechanics coupling left a pressure change of {:.2g} "
-            "after {} iterations (flow.coupling.max_iterations)",
-            t + dt, change, scene.coupling_max_iterations);
+            "t = {:.4g} s: flow-mechanics coupling left a pressure change of {:.2g} after {} "
+            "iterations ({}; smallest {:.2g} at iteration {})",
+            t + dt, change, iterations,
+            stalled ? "stalled: no halving over the last 8" : "flow.coupling.max_iterations",
+            best_change, best_it);
+      }
       {
         auto sc = timer.scope("breaking");
         BreakOptions bo = scene.breaking;
@@ -830,6 +853,7 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
     fracture_total += ss.balance.fracture;
     leaked_total += ss.balance.leaked;
     r.coupling_passes += passes;
+    r.coupling_unconverged += unconverged;
     for (double pk : fs.pressure())
       if (!std::isfinite(pk))
         throw common::RunError(fmt::format("t = {:.6g} s: pore pressure is not finite", t + dt));

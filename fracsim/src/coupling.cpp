@@ -13,6 +13,13 @@ CouplingAcceleration parse_coupling_acceleration(const std::string& name) {
   throw std::invalid_argument("unknown coupling acceleration '" + name + "'");
 }
 
+bool coupling_stalled(const std::vector<double>& changes, int start, int window) {
+  const int n = static_cast<int>(changes.size());
+  if (window < 1 || n < std::max(start, window + 1)) return false;
+  const auto split = changes.end() - window;
+  return *std::min_element(split, changes.end()) > 0.5 * *std::min_element(changes.begin(), split);
+}
+
 FixedPointAccelerator::FixedPointAccelerator(CouplingAcceleration method, double relaxation,
                                              int max_columns)
     : method_(method), relaxation_(relaxation), omega_(relaxation), max_columns_(max_columns) {}
@@ -33,7 +40,11 @@ void FixedPointAccelerator::next(std::vector<double>& x, const std::vector<doubl
   const int it = iteration_++;
   columns_used_ = 0;
   if (it == 0) {
-    xv = fv;
+    // The first step is relaxed too: a full one (x = F(x)) overshot where a crack's volume
+    // answers the pressure strongly, and the quasi-Newton least squares then started from
+    // that point (measured on the six-cluster scene at 21 027 discs, first 66 s: 2 058
+    // passes with 24 rounds at the 30-iteration cap, against 1 250 passes and none).
+    xv += relaxation_ * r;
   } else if (method_ == CouplingAcceleration::kIqnIls) {
     dr_.push_back(r - r_prev_);
     dfx_.push_back(fv - fx_prev_);

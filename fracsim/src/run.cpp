@@ -471,7 +471,8 @@ RunResult simulate(const Scene& scene, const RunOptions& opt) {
     j["flow_steps"] = r.flow_steps;
     j["time_step_cuts"] = r.time_step_cuts;
     j["unstable_bursts"] = r.unstable_bursts;
-    j["coupling_passes"] = r.coupling_passes;  // flow solve + mechanics solve pairs
+    j["coupling_passes"] = r.coupling_passes;            // flow solve + mechanics solve pairs
+    j["coupling_unconverged"] = r.coupling_unconverged;  // rounds above the tolerance
     j["loose_particles"] = r.loose_particles;  // no fluid force: no intact path to held rock
     j["relaxation_fallbacks"] = r.relaxation_fallbacks;
     j["mechanics_solves"] = r.mechanics_solves;          // equilibrium solves of the coupled run

@@ -192,7 +192,9 @@ const common::Schema& scene_schema() {
     ct.min = 1e-14;
     ct.max = 1;
     auto& cr = s.number("flow.coupling.relaxation", 0.5,
-                        "Under-relaxation of the pressure handed to the mechanics.");
+                        "Under-relaxation of the pressure handed to the mechanics: the first "
+                        "iteration of a step (every method), then every iteration with none, "
+                        "aitken's starting factor, and the fallback step of iqn-ils.");
     cr.min = 0;
     cr.min_exclusive = true;
     cr.max = 1;

@@ -100,3 +100,25 @@ TEST(Coupling, NamesParse) {
   EXPECT_EQ(fracsim::parse_coupling_acceleration("none"), CouplingAcceleration::kNone);
   EXPECT_THROW(fracsim::parse_coupling_acceleration("newton"), std::invalid_argument);
 }
+
+// The stall test that stops a round of coupling iterations early (coupled.cpp): a plateau
+// stalls, steady convergence (halving at least every 8 iterations) and a round shorter than
+// 15 iterations do not.
+TEST(Coupling, StallMeansNoHalvingOverTheWindow) {
+  std::vector<double> plateau = {0.3, 0.8, 0.5};
+  for (int k = 0; k < 12; ++k) plateau.push_back(0.1 + 0.001 * (k % 3));
+  EXPECT_EQ(plateau.size(), 15u);
+  EXPECT_TRUE(fracsim::coupling_stalled(plateau));
+  plateau.pop_back();
+  EXPECT_FALSE(fracsim::coupling_stalled(plateau)) << "14 iterations: too early to tell";
+
+  std::vector<double> slow;  // halves every 7 iterations: slow, but converging
+  for (int k = 0; k < 30; ++k) slow.push_back(std::pow(0.5, k / 7.0));
+  for (std::size_t n = 1; n <= slow.size(); ++n)
+    EXPECT_FALSE(fracsim::coupling_stalled({slow.begin(), slow.begin() + n})) << n;
+
+  // A spike after progress is judged against the best before the window.
+  std::vector<double> spike = {1, 0.1, 0.01};
+  for (int k = 0; k < 12; ++k) spike.push_back(0.5);
+  EXPECT_TRUE(fracsim::coupling_stalled(spike));
+}

@@ -21,13 +21,18 @@ enum class CouplingAcceleration {
 
 CouplingAcceleration parse_coupling_acceleration(const std::string& name);
 
+// Whether a fixed-point iteration has stalled, from the change of each iteration so far
+// (oldest first): at least `start` iterations, and the smallest change of the last `window`
+// is not below half the smallest before them.
+bool coupling_stalled(const std::vector<double>& changes, int start = 15, int window = 8);
+
 class FixedPointAccelerator {
  public:
   FixedPointAccelerator(CouplingAcceleration method, double relaxation, int max_columns = 30);
   // Forget the history: the next call is the first iteration of a new fixed point.
   void reset();
   // `x` was the input of F and `fx` = F(x); `x` becomes the next iterate. The first
-  // iteration takes `fx` as it is.
+  // iteration (and every one without history) moves `x` by `relaxation` (F(x) - x).
   void next(std::vector<double>& x, const std::vector<double>& fx);
   // Columns of the quasi-Newton history in use after the last call (0 for the others).
   int columns() const { return columns_used_; }

@@ -68,6 +68,7 @@ struct RunResult {
   double max_mass_balance_error = 0;  // largest per-step relative error
   double cumulative_mass_balance_error = 0;
   long flow_steps = 0, time_step_cuts = 0, coupling_passes = 0;
+  long coupling_unconverged = 0;  // rounds left above flow.coupling.tolerance (cap or stall)
   long unstable_bursts = 0;  // steps kept although too many bonds broke (time.max_breaks_per_step)
   long loose_particles = 0;  // broken loose (no intact path to a held piece) at the end
   long relaxation_fallbacks = 0;    // mechanics solves the relaxation solver had to finish
