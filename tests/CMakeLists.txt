@@ -36,10 +36,12 @@ function(fracpipe_stage_tests stage lib)
       # (verification;slow) would lose all but its first item. "verification_slow" still
       # matches both `ctest -L verification` and `ctest -LE slow` (regular expressions).
       set(labels ${kind})
+      set(timeout 1800)
       if(stem MATCHES "_slow$")
         set(labels ${kind}_slow)
+        set(timeout 5400)  # the chapter 3 two-cluster trend: 18 runs, ~35 minutes on one core
       endif()
-      fracpipe_test(${stage}_${stem} SOURCES ${src} LIBS ${lib} LABELS ${labels} TIMEOUT 1800)
+      fracpipe_test(${stage}_${stem} SOURCES ${src} LIBS ${lib} LABELS ${labels} TIMEOUT ${timeout})
       target_compile_options(${stage}_${stem} PRIVATE -Wall -Wextra)
     endforeach()
   endforeach()

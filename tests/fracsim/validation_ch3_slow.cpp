@@ -6,45 +6,43 @@
 //
 // Resolution: cases/ch3/full/ with the radii doubled (0.8-1.2 ft, 10 303 discs; the
 // dissertation's 0.4-0.6 ft costs 30+ minutes per scene here, docs/benchmarks.md
-// section 5), the well moved with the bottom row. Slow: the three tests took 12.3, 1.5
-// and 1.5 minutes on one core of this machine (2026-12-18, the other core running the
-// 41 213-disc benchmark; 30, 3 and 3 minutes before the stale flow factor).
+// section 5), the well moved with the bottom row. Slow: the two-cluster test runs 18
+// scenes, about 35 minutes on one core (2 067 s summed over the runs of the measurement
+// below, two at a time); the other two 2-3 minutes each.
 //
 // Measure: each fracture's tip deviation from S_Hmax (the line from its cluster to its
 // farthest tip, cases/ch3/trends.py), signed + when the tip moved away from the other
-// cluster. Asserted: the pair's mean |deviation|, i.e. how far the stress shadow turned
-// the fractures. The sign is printed, not asserted: at this resolution it is not robust
-// (40 ft / 0.9 gave +18.0, +4.5 and -17.9 deg, the last with the two fractures joining,
-// under three round-off-level changes of the code). Thresholds: 0.9 must exceed 0.5 by
-// 5 deg, the size of the 0.5 runs' own deviation at 40-60 ft (2-4 deg: lattice noise,
-// the anisotropy holds them straight); the spacing trend as a plain decrease.
+// cluster. Per scene and seed the pair's mean |deviation|, i.e. how far the stress shadow
+// turned the fractures; per scene the median over three packings (seeds 11, 12, 13). One
+// seed per point was not enough: the pattern is near-chaotic (one fracture of 40 ft / 0.9
+// gave +18.0, +4.5 and -17.9 deg under three round-off-level changes of the code, and at
+// times a single fracture turns 30-90 deg off S_Hmax, toward or away from the other), so the
+// single-seed test passed and failed from one commit to the next. The sign is printed,
+// not asserted. Thresholds: 0.9 must exceed 0.5 by 5 deg, the size of the 0.5 runs' own
+// deviation (2-5 deg: lattice noise, the anisotropy holds them straight); the spacing
+// trend as a plain decrease.
 //
-// MEASURED 2026-12-17 (seed 11, cemented well whose bonds hold): mean |deviation| 0.5 /
-// 0.9 at 40 ft 3.7 / 17.9 deg (signed +3.7 / -17.9), 60 ft 2.4 / 10.7 (+2.4 / +10.7),
-// 80 ft 22.8 / 5.0 (-13.1 / +5.0: at 0.5 one fracture turned 36 deg toward the other).
-// So the spacing trend at 0.9 holds (17.9 > 10.7 > 5.0) and 0.9 > 0.5 holds at 40 and
-// 60 ft; AT 80 FT IT FAILS (left as is, not loosened; one seed per point at half the
-// seed's resolution).
-// REMEASURED 2026-12-18 (stale flow factor, same seed): 40 ft 3.7 / 13.3 (+4.7, +2.8 /
-// -22.7, -3.8), 60 ft 3.9 / 10.7, 80 ft 32.3 / 5.0 (at 0.5 one fracture, 582 bonds, turned
-// 62.6 deg toward the other and reached the right wall near the bottom): fails at 80 ft
-// again. Other seeds at 80 ft only (cases/ch3/README.md): seed 12 14.2 / 18.5 (0.9 above
-// 0.5 by 4.3 deg, under the 5 deg threshold; the two turned fractures 10.9 and 14.5 m
-// long), seed 13 1.4 / 7.7 (passes). Viscosity and sequential tests unchanged: 3 clusters
-// 21.0 m against 4 clusters 15.2 m; second tip 20.76 m (fixed) against 4.66 m (free).
-// REMEASURED 2026-12-18, later (loose pieces weakly tethered, unstable bursts kept, the
-// flow balance refined; both cores busy, 20 min for the six scenes): 40 ft 1.8 / 6.9
-// (-3.2, -0.3 / -7.1, -6.7), 60 ft 3.9 / 4.8 (+4.7, +3.1 / +6.9, +2.6), 80 ft 20.7 / 5.0
-// (+3.7, +37.8 / +1.4, +8.6): 0.9 above 0.5 at every spacing only by 0.9-5.1 deg and the
-// spacing trend at 0.9 gone (6.9, 4.8, 5.0): FAILS at 40, 60 and 80 ft. Viscosity: 4
-// clusters 15.2 m (10 cP) against 4 clusters 14.4 m (800 cP), passes; sequential as before.
+// MEASURED 2026-12-18 (third session, commit 5e4f4e0; `cases/ch3/seeds.py OUT --seeds
+// 11,12,13 --jobs 2`, the same scenes and seeds through `fracsim run`), mean |deviation|
+// per seed 11 / 12 / 13 and the median, deg:
+//   40 ft  0.5:  2.8 /  7.0 /  1.7 -> 2.8    0.9:  6.3 / 18.6 /  8.9 -> 8.9
+//   60 ft  0.5:  2.7 /  3.9 /  1.6 -> 2.7    0.9:  4.8 /  8.4 / 60.2 -> 8.4
+//   80 ft  0.5: 43.3 /  4.9 /  1.4 -> 4.9    0.9:  5.0 / 16.6 /  6.7 -> 6.7
+// So 0.9 deviates more than 0.5 at every spacing, by 6.1, 5.7 and 1.8 deg: the 5 deg
+// margin holds at 40 and 60 ft and FAILS AT 80 FT (left as is, not loosened: at 80 ft the
+// shadow's effect is within the lattice noise at this resolution); the spacing trend at
+// 0.9 holds (8.9 > 8.4 > 6.7, the first step small). Single-seed history (seed 11): passed
+// at 40 and 60 ft and failed at 80 ft on 2026-12-17; failed at every spacing after the
+// loose-piece tether and burst rule (2026-12-18).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <map>
 #include <regex>
 #include <string>
+#include <vector>
 
 #include "common/fs.hpp"
 #include "fracsim/run.hpp"
@@ -59,9 +57,17 @@ std::string half_resolution(std::string text) {
   return std::regex_replace(text, std::regex(R"(, 0\.6 ft\])"), ", 1.2 ft]");
 }
 
-RunResult run_scene(const std::string& name) {
+// The scene at the test's resolution; seed 0 keeps the scene's own (11).
+RunResult run_scene(const std::string& name, long seed = 0) {
   const std::string path = FRACPIPE_SOURCE_DIR "/cases/ch3/full/" + name + ".yaml";
-  Scene s = parse_scene(half_resolution(common::read_file(path)), name + ".yaml");
+  std::string text = half_resolution(common::read_file(path));
+  if (seed > 0)
+    text = std::regex_replace(text, std::regex(R"((^|\n)seed: [0-9]+)"),
+                              "$1seed: " + std::to_string(seed));
+  Scene s = parse_scene(text, name + ".yaml");
+  if (seed > 0) {
+    EXPECT_EQ(s.seed, seed) << name;
+  }
   RunOptions o;
   o.cache_dir = "-";
   o.quiet = true;
@@ -71,8 +77,8 @@ RunResult run_scene(const std::string& name) {
 }
 
 // The pair's mean |deviation| (deg); prints each fracture's signed one.
-double mean_abs_deviation_deg(const std::string& name) {
-  const RunResult r = run_scene(name);
+double mean_abs_deviation_deg(const std::string& name, long seed) {
+  const RunResult r = run_scene(name, seed);
   const auto& fr = r.summary.at("fractures");
   EXPECT_EQ(fr.size(), 2u) << name;
   if (fr.size() != 2) return NAN;
@@ -84,24 +90,35 @@ double mean_abs_deviation_deg(const std::string& name) {
     const double other_x = fr[1 - k].at("source_m")[0];
     const double ang = std::atan2(std::abs(dx), std::abs(dy)) * 180 / M_PI;
     const double away = dx * (sx - other_x) > 0 ? ang : -ang;
-    std::printf("%s: fracture %d length %.1f m, %ld bonds, tip deviation %+.1f deg (+ away)\n",
-                name.c_str(), k, f.at("length_m").get<double>(), f.at("broken_bonds").get<long>(),
-                away);
+    std::printf(
+        "%s seed %ld: fracture %d length %.1f m, %ld bonds, tip deviation %+.1f deg (+ away)\n",
+        name.c_str(), seed, k, f.at("length_m").get<double>(), f.at("broken_bonds").get<long>(),
+        away);
     sum += std::abs(away);
   }
-  std::printf("%s: mean |deviation| %.1f deg, end t = %.1f s (%s)\n", name.c_str(), sum / 2,
-              r.end_time, r.stop_reason.c_str());
+  std::printf("%s seed %ld: mean |deviation| %.1f deg, end t = %.1f s (%s)\n", name.c_str(), seed,
+              sum / 2, r.end_time, r.stop_reason.c_str());
   return sum / 2;
 }
+
+// The packings of the two-cluster trend: each run is one sample of a near-chaotic pattern.
+constexpr long kSeeds[] = {11, 12, 13};
 
 }  // namespace
 
 TEST(Ch3, TwoSimultaneousFracturesDeviateMoreAtLowAnisotropyAndCloseSpacing) {
-  std::map<int, std::map<double, double>> dev;  // spacing -> ratio -> mean |deviation|
+  // spacing -> ratio -> the median over the seeds of the pair's mean |deviation|
+  std::map<int, std::map<double, double>> dev;
   for (int spacing : {40, 60, 80})
-    for (double ratio : {0.5, 0.9})
-      dev[spacing][ratio] = mean_abs_deviation_deg("two_simultaneous_" + std::to_string(spacing) +
-                                                   "ft_ratio" + (ratio < 0.7 ? "0.5" : "0.9"));
+    for (double ratio : {0.5, 0.9}) {
+      const std::string name = "two_simultaneous_" + std::to_string(spacing) + "ft_ratio" +
+                               (ratio < 0.7 ? "0.5" : "0.9");
+      std::vector<double> v;
+      for (long seed : kSeeds) v.push_back(mean_abs_deviation_deg(name, seed));
+      std::sort(v.begin(), v.end());
+      dev[spacing][ratio] = v[v.size() / 2];
+      std::printf("%s: median over %zu seeds %.1f deg\n", name.c_str(), v.size(), v[v.size() / 2]);
+    }
   for (int spacing : {40, 60, 80})
     EXPECT_GT(dev[spacing][0.9], dev[spacing][0.5] + 5.0) << spacing << " ft";
   EXPECT_GT(dev[40][0.9], dev[60][0.9]);

@@ -1,0 +1,116 @@
+#!/usr/bin/python3
+"""The chapter 3 two-cluster trend over several packings (seeds): each run is one sample of
+a near-chaotic fracture pattern, so a trend is judged on the median over seeds.
+
+  cases/ch3/seeds.py OUT_DIR [--seeds 11,12,13] [--radius-scale 2] [--jobs 1]
+                     [--fracsim build/fracsim/fracsim] [--scenes two_simultaneous]
+
+Runs cases/ch3/full/<scene>*.yaml with the radii multiplied by --radius-scale (2: the slow
+test's 10 303 discs) and `seed:` replaced, skipping runs whose summary.json exists; then
+writes OUT_DIR/seeds.md and OUT_DIR/seeds.csv: per scene and seed the pair's mean
+|tip deviation| (cases/ch3/trends.py), and per scene the median and mean over the seeds.
+"""
+import argparse
+import csv
+import glob
+import os
+import platform
+import re
+import statistics
+import subprocess
+import sys
+import time
+from concurrent.futures import ThreadPoolExecutor
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(os.path.dirname(HERE))
+sys.path.insert(0, HERE)
+from trends import trends  # noqa: E402
+
+
+def scene_text(path, scale, seed):
+    text = open(path).read()
+    text = re.sub(r"particles: \{r_min: 0\.4 ft, r_max: 0\.6 ft\}",
+                  f"particles: {{r_min: {0.4 * scale:g} ft, r_max: {0.6 * scale:g} ft}}", text)
+    text = re.sub(r", 0\.6 ft\]", f", {0.6 * scale:g} ft]", text)  # the well on the bottom row
+    text, n = re.subn(r"(?m)^seed: .*$", f"seed: {seed}", text)
+    if n != 1:
+        sys.exit(f"{path}: expected one top-level 'seed:' line")
+    return text
+
+
+def run_one(a, path, seed):
+    name = os.path.basename(path)[:-5]
+    folder = os.path.join(a.out, f"seed{seed}")
+    os.makedirs(folder, exist_ok=True)
+    scene = os.path.join(folder, name + ".yaml")
+    run_dir = os.path.join(folder, name)
+    if not os.path.exists(os.path.join(run_dir, "summary.json")):
+        with open(scene, "w") as f:
+            f.write(scene_text(path, a.radius_scale, seed))
+        t0 = time.monotonic()
+        with open(run_dir + ".log", "w") as log:
+            rc = subprocess.run([a.fracsim, "run", scene, "--out", run_dir, "--quiet"],
+                                stdout=log, stderr=subprocess.STDOUT).returncode
+        if rc != 0:
+            print(f"{name} seed {seed}: fracsim exited {rc}; log {run_dir}.log", file=sys.stderr)
+            return name, seed, None, None
+        with open(run_dir + ".wall", "w") as f:
+            f.write(f"{time.monotonic() - t0:.1f}\n")
+    row = trends(run_dir)
+    wall = open(run_dir + ".wall").read().strip() if os.path.exists(run_dir + ".wall") else ""
+    return name, seed, row, wall
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("out")
+    ap.add_argument("--seeds", default="11,12,13")
+    ap.add_argument("--radius-scale", type=float, default=2)
+    ap.add_argument("--jobs", type=int, default=1)
+    ap.add_argument("--fracsim", default=os.path.join(ROOT, "build/fracsim/fracsim"))
+    ap.add_argument("--scenes", default="two_simultaneous")
+    a = ap.parse_args()
+    seeds = [int(s) for s in a.seeds.split(",")]
+    paths = sorted(glob.glob(os.path.join(ROOT, "cases/ch3/full", a.scenes + "*.yaml")))
+    if not paths:
+        sys.exit(f"no cases/ch3/full/{a.scenes}*.yaml")
+    os.makedirs(a.out, exist_ok=True)
+    jobs = [(p, s) for s in seeds for p in paths]
+    with ThreadPoolExecutor(max_workers=a.jobs) as pool:
+        results = list(pool.map(lambda j: run_one(a, *j), jobs))
+    table = {}
+    rows = []
+    for name, seed, row, wall in results:
+        dev = None
+        if row and "away_deg" in row:
+            dev = sum(abs(x) for x in row["away_deg"]) / 2
+        table.setdefault(name, {})[seed] = dev
+        rows.append({"scene": name, "seed": seed, "mean_abs_dev_deg": dev,
+                     "away_deg": row.get("away_deg") if row else None,
+                     "length_m": row.get("length_m") if row else None,
+                     "breaks": row.get("breaks") if row else None,
+                     "end_s": row.get("end_s") if row else None, "wall_s": wall})
+    with open(os.path.join(a.out, "seeds.csv"), "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=list(rows[0].keys()))
+        w.writeheader()
+        w.writerows(rows)
+    lines = [f"# Two-cluster deviation over seeds ({platform.node()}, {time.strftime('%Y-%m-%d %H:%M')})",
+             "", "`" + " ".join(sys.argv) + "`", "",
+             "| scene | " + " | ".join(f"seed {s}" for s in seeds) + " | median | mean |",
+             "|---|" + "---|" * (len(seeds) + 2)]
+    for name, by_seed in table.items():
+        vals = [by_seed[s] for s in seeds if by_seed.get(s) is not None]
+        cells = [f"{by_seed[s]:.1f}" if by_seed.get(s) is not None else "-" for s in seeds]
+        med = f"{statistics.median(vals):.1f}" if vals else "-"
+        mean = f"{statistics.mean(vals):.1f}" if vals else "-"
+        lines.append(f"| {name} | " + " | ".join(cells) + f" | {med} | {mean} |")
+    text = "\n".join(lines) + "\n"
+    with open(os.path.join(a.out, "seeds.md"), "w") as f:
+        f.write(text)
+    print(text)
+    return 0 if all(r["mean_abs_dev_deg"] is not None for r in rows) else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
