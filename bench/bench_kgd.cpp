@@ -100,24 +100,27 @@ int main(int argc, char** argv) {
   const std::string flow = "flow: {residual_aperture: 10 um";
   const std::string tm = "time: {end: 200 s, step: 1 s, max_step: ";
   struct Variant {
-    std::string name, knob, mech, flow, max_step;
+    std::string name, knob, mech, flow, max_step;  // max_step: and the rest of time:
   };
   const std::vector<Variant> variants = {
       {"ref", "coupling tol 1e-6, 100 it, max_step 1 s", "",
-       ", coupling: {tolerance: 1.0e-6, max_iterations: 100}", "1"},
-      {"base", "defaults (iqn-ils, tol 1e-4, 30 it), max_step 5 s, bonds_per_solve 1", "", "", "5"},
-      {"bps4", "bonds_per_solve 4", ", bonds_per_solve: 4", "", "5"},
-      {"bps16", "bonds_per_solve 16", ", bonds_per_solve: 16", "", "5"},
-      {"it5", "coupling max_iterations 5", "", ", coupling: {max_iterations: 5}", "5"},
-      {"tol1e2", "coupling tolerance 1e-2", "", ", coupling: {tolerance: 1.0e-2}", "5"},
+       ", coupling: {tolerance: 1.0e-6, max_iterations: 100}", "1 s"},
+      {"base", "defaults (iqn-ils, tol 1e-4, 30 it), max_step 5 s, bonds_per_solve 1", "", "",
+       "5 s"},
+      {"bps4", "bonds_per_solve 4", ", bonds_per_solve: 4", "", "5 s"},
+      {"bps16", "bonds_per_solve 16", ", bonds_per_solve: 16", "", "5 s"},
+      {"it5", "coupling max_iterations 5", "", ", coupling: {max_iterations: 5}", "5 s"},
+      {"tol1e2", "coupling tolerance 1e-2", "", ", coupling: {tolerance: 1.0e-2}", "5 s"},
       {"aitken", "coupling acceleration aitken (iqn-ils is the default)", "",
-       ", coupling: {acceleration: aitken}", "5"},
+       ", coupling: {acceleration: aitken}", "5 s"},
       {"exact", "flow stale_factor 0 (every change into the factor; 0.1 is the default)", "",
-       ", stale_factor: 0", "5"},
-      {"stale03", "flow stale_factor 0.3", "", ", stale_factor: 0.3", "5"},
+       ", stale_factor: 0", "5 s"},
+      {"stale03", "flow stale_factor 0.3", "", ", stale_factor: 0.3", "5 s"},
       {"relax1", "coupling relaxation 1 (the quasi-Newton's first step unrelaxed; 0.5 default)", "",
-       ", coupling: {relaxation: 1.0}", "5"},
-      {"dt20", "max_step 20 s", "", "", "20"}};
+       ", coupling: {relaxation: 1.0}", "5 s"},
+      {"grow3", "time.growth 3 (the step after a step without breaks; 1.5 default)", "", "",
+       "5 s, growth: 3"},
+      {"dt20", "max_step 20 s", "", "", "20 s"}};
   std::ofstream out(csv);
   out << "run,knob,steps,breaks,wall_s,mean_abs_a_err,mean_abs_p_err,max_abs_a_err,"
          "max_abs_p_err,a_vs_ref,p_vs_ref\n";
@@ -126,7 +129,7 @@ int main(int argc, char** argv) {
   for (const Variant& v : variants) {
     std::string text = replace_line(base, "mechanics:", mech + v.mech + "}");
     text = replace_line(text, "flow:", flow + v.flow + "}");
-    text = replace_line(text, "time:", tm + v.max_step + " s}");
+    text = replace_line(text, "time:", tm + v.max_step + "}");
     Series s;
     try {
       s = run(text, seed);

@@ -883,7 +883,7 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
     }
     // Adaptive step (DESIGN 3.4): shorter when many bonds broke, longer when none did.
     if (r.events.size() == events_start) {
-      dt = std::min(scene.max_time_step, dt * 1.5);
+      dt = std::min(scene.max_time_step, dt * scene.time_growth);
     }
     progress.update(step,
                     fmt::format("t = {:.4g} s, p = {:.4g} MPa, {} bonds broken", t,

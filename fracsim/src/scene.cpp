@@ -263,6 +263,12 @@ const common::Schema& scene_schema() {
     auto& tm = s.quantity("time.max_step", common::dim::kTime, "10 s", "Largest time step.");
     tm.min = 0;
     tm.min_exclusive = true;
+    auto& tg = s.number("time.growth", 1.5,
+                        "Factor the step grows by after a step in which no bond broke (up to "
+                        "time.max_step); an accuracy/cost knob (bench_kgd row grow3).");
+    tg.min = 1;
+    tg.min_exclusive = true;
+    tg.max = 10;
     auto& tb =
         s.integer("time.max_breaks_per_step", 50,
                   "Cut the time step when more bonds break in one step; after three cuts at the "
@@ -486,6 +492,7 @@ Scene from_config(const common::Config& c) {
   s.end_time = c.quantity("time.end");
   s.time_step = c.quantity("time.step");
   s.max_time_step = c.quantity("time.max_step");
+  s.time_growth = c.number("time.growth");
   s.max_breaks_per_time_step = static_cast<int>(c.integer("time.max_breaks_per_step"));
   s.stop_at_boundary = c.boolean("time.stop_at_boundary");
   s.load_steps = static_cast<int>(c.integer("load.steps"));

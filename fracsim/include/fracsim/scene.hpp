@@ -75,6 +75,7 @@ struct Scene {
   std::vector<Well> wells;
   bool has_flow() const { return !injections.empty() || !wells.empty(); }
   double end_time = 60, time_step = 1, max_time_step = 10;
+  double time_growth = 1.5;  // step factor after a step without breaks
   int max_breaks_per_time_step = 50;
   bool stop_at_boundary = false;  // end the run when a wet fracture reaches the container
   int coupling_max_iterations = 30;
