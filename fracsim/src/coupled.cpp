@@ -671,8 +671,7 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
       }
     };
     for (int round = 0;; ++round) {
-      double change = 0, best_change = HUGE_VAL;
-      int best_it = 0, iterations = 0;
+      double change = 0;
       bool stalled = false;
       std::vector<double> history;  // the pressure change of each iteration of this round
       // Each round (after breaks) is a new fixed point: the history of the last one misleads
@@ -708,10 +707,6 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
           den += p_new[k] * p_new[k];
         }
         change = den > 0 ? std::sqrt(num / den) : std::sqrt(num);
-        if (change < best_change) {
-          best_change = change;
-          best_it = it + 1;
-        }
         // Fixed point p_mech = F(p_mech): the next pressure for the mechanics from the
         // flow's answer and the step's history (flow.coupling.acceleration).
         accel.next(p_mech, p_new);
@@ -732,7 +727,6 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
               fmt::format("mechanics did not converge (relative residual {:.3g})", st.residual);
           break;
         }
-        ++iterations;
         history.push_back(change);
         if (change < scene.coupling_tolerance) break;
         // Stalled (coupling_stalled: from iteration 15 on, the last 8 iterations have not
@@ -752,12 +746,13 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
       }
       if (change >= scene.coupling_tolerance) {
         ++unconverged;
+        const auto best = std::min_element(history.begin(), history.end());
         spdlog::warn(
             "t = {:.4g} s: flow-mechanics coupling left a pressure change of {:.2g} after {} "
             "iterations ({}; smallest {:.2g} at iteration {})",
-            t + dt, change, iterations,
+            t + dt, change, history.size(),
             stalled ? "stalled: no halving over the last 8" : "flow.coupling.max_iterations",
-            best_change, best_it);
+            history.empty() ? change : *best, best - history.begin() + 1);
       }
       {
         auto sc = timer.scope("breaking");

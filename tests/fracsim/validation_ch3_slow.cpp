@@ -114,7 +114,9 @@ TEST(Ch3, TwoSimultaneousFracturesDeviateMoreAtLowAnisotropyAndCloseSpacing) {
       const std::string name = "two_simultaneous_" + std::to_string(spacing) + "ft_ratio" +
                                (ratio < 0.7 ? "0.5" : "0.9");
       std::vector<double> v;
-      for (long seed : kSeeds) v.push_back(mean_abs_deviation_deg(name, seed));
+      for (long seed : kSeeds)
+        if (const double d = mean_abs_deviation_deg(name, seed); std::isfinite(d)) v.push_back(d);
+      ASSERT_FALSE(v.empty()) << name << ": no seed gave two fractures";
       std::sort(v.begin(), v.end());
       dev[spacing][ratio] = v[v.size() / 2];
       std::printf("%s: median over %zu seeds %.1f deg\n", name.c_str(), v.size(), v[v.size() / 2]);
