@@ -39,7 +39,7 @@ function(fracpipe_stage_tests stage lib)
       set(timeout 1800)
       if(stem MATCHES "_slow$")
         set(labels ${kind}_slow)
-        set(timeout 5400)  # the chapter 3 two-cluster trend: 18 runs, ~35 minutes on one core
+        set(timeout 7200)  # the chapter 3 two-cluster trend: 30 runs, about an hour on one core
       endif()
       fracpipe_test(${stage}_${stem} SOURCES ${src} LIBS ${lib} LABELS ${labels} TIMEOUT ${timeout})
       target_compile_options(${stage}_${stem} PRIVATE -Wall -Wextra)

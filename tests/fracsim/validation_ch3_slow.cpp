@@ -5,35 +5,46 @@
 // spacing grows from 40 to 80 ft (the shadow decays with distance).
 //
 // Resolution: cases/ch3/full/ with the radii doubled (0.8-1.2 ft, 10 303 discs; the
-// dissertation's 0.4-0.6 ft costs 30+ minutes per scene here, docs/benchmarks.md
-// section 5), the well moved with the bottom row. Slow: the two-cluster test runs 18
-// scenes, about 35 minutes on one core (2 067 s summed over the runs of the measurement
-// below, two at a time); the other two 2-3 minutes each.
+// dissertation's 0.4-0.6 ft takes 13 minutes to hours per scene here, docs/benchmarks.md
+// section 5), the well moved with the bottom row. Slow: the two-cluster test runs 30
+// scenes, about an hour on one core (the 12 runs of seeds 14 and 15 below took 12 minutes
+// two at a time, the 18 of seeds 11-13 2 067 s summed); the other two 2-3 minutes each.
 //
 // Measure: each fracture's tip deviation from S_Hmax (the line from its cluster to its
 // farthest tip, cases/ch3/trends.py), signed + when the tip moved away from the other
 // cluster. Per scene and seed the pair's mean |deviation|, i.e. how far the stress shadow
-// turned the fractures; per scene the median over three packings (seeds 11, 12, 13). One
+// turned the fractures; per scene the median over five packings (seeds 11-15). One
 // seed per point was not enough: the pattern is near-chaotic (one fracture of 40 ft / 0.9
 // gave +18.0, +4.5 and -17.9 deg under three round-off-level changes of the code, and at
 // times a single fracture turns 30-90 deg off S_Hmax, toward or away from the other), so the
-// single-seed test passed and failed from one commit to the next. The sign is printed,
-// not asserted. Thresholds: 0.9 must exceed 0.5 by 5 deg, the size of the 0.5 runs' own
-// deviation (2-5 deg: lattice noise, the anisotropy holds them straight); the spacing
-// trend as a plain decrease.
+// single-seed test passed and failed from one commit to the next; three seeds (the test
+// until 2026-12-18) left medians that one more packing moves by 10-20 deg, so five were
+// chosen before the two new ones were run. The sign is printed, not asserted.
+// Thresholds: 0.9 must exceed 0.5 by 5 deg, the size of the 0.5 runs' own deviation (2-5
+// deg: lattice noise, the anisotropy holds them straight); the spacing trend as a plain
+// decrease.
 //
-// MEASURED 2026-12-18 (third session, commit 5e4f4e0; `cases/ch3/seeds.py OUT --seeds
-// 11,12,13 --jobs 2`, the same scenes and seeds through `fracsim run`), mean |deviation|
-// per seed 11 / 12 / 13 and the median, deg:
-//   40 ft  0.5:  2.8 /  7.0 /  1.7 -> 2.8    0.9:  6.3 / 18.6 /  8.9 -> 8.9
-//   60 ft  0.5:  2.7 /  3.9 /  1.6 -> 2.7    0.9:  4.8 /  8.4 / 60.2 -> 8.4
-//   80 ft  0.5: 43.3 /  4.9 /  1.4 -> 4.9    0.9:  5.0 / 16.6 /  6.7 -> 6.7
-// So 0.9 deviates more than 0.5 at every spacing, by 6.1, 5.7 and 1.8 deg: the 5 deg
-// margin holds at 40 and 60 ft and FAILS AT 80 FT (left as is, not loosened: at 80 ft the
-// shadow's effect is within the lattice noise at this resolution); the spacing trend at
-// 0.9 holds (8.9 > 8.4 > 6.7, the first step small). Single-seed history (seed 11): passed
-// at 40 and 60 ft and failed at 80 ft on 2026-12-17; failed at every spacing after the
-// loose-piece tether and burst rule (2026-12-18).
+// MEASURED 2026-12-18 (`cases/ch3/seeds.py OUT --seeds 11,12,13,14,15 --jobs 2`, the same
+// scenes and seeds through `fracsim run`; seeds 11-13 with the binary of 5e4f4e0, 14-15 with
+// that of 0dabeed, the same numerics), mean |deviation| per seed 11 / 12 / 13 / 14 / 15 and
+// the median, deg:
+//   40 ft  0.5:  2.8 /  7.0 /  1.7 /  2.4 /  7.0 -> 2.8
+//          0.9:  6.3 / 18.6 /  8.9 / 41.0 / 31.7 -> 18.6
+//   60 ft  0.5:  2.7 /  3.9 /  1.6 / 21.2 /  2.9 -> 2.9
+//          0.9:  4.8 /  8.4 / 60.2 / 30.0 / 31.9 -> 30.0
+//   80 ft  0.5: 43.3 /  4.9 /  1.4 /  3.5 /  4.8 -> 4.8
+//          0.9:  5.0 / 16.6 /  6.7 / 47.2 /  4.4 -> 6.7
+// So 0.9 deviates more than 0.5 at every spacing, by 15.8, 27.1 and 1.9 deg: the 5 deg
+// margin holds at 40 and 60 ft and FAILS AT 80 FT; the spacing trend at 0.9 FAILS from 40
+// to 60 ft (18.6 < 30.0) and holds from 60 to 80 ft. Both are left failing, not loosened.
+// What five packings do show: at 0.9 the fractures wander far more than at 0.5, but not
+// consistently away from each other: the signed deviations at 0.9 run from -87 to +85 deg
+// (pair means, median over seeds: +17.2, -7.8, +6.7 deg at 40, 60, 80 ft), so at this
+// resolution the stress shadow's repulsion and its decay with spacing are within the
+// scatter of the paths. With three seeds (11-13) the medians were 8.9 / 8.4 / 6.7 at 0.9 and
+// the spacing trend held. Single-seed history (seed 11): passed at 40 and 60 ft and failed
+// at 80 ft on 2026-12-17; failed at every spacing after the loose-piece tether and burst
+// rule (2026-12-18).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -102,7 +113,7 @@ double mean_abs_deviation_deg(const std::string& name, long seed) {
 }
 
 // The packings of the two-cluster trend: each run is one sample of a near-chaotic pattern.
-constexpr long kSeeds[] = {11, 12, 13};
+constexpr long kSeeds[] = {11, 12, 13, 14, 15};
 
 }  // namespace
 
