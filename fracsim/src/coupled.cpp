@@ -45,7 +45,8 @@ static double pair_opening(const Model& m, int i, int j, const Eigen::VectorXd& 
 // that would join a dry crack to a wet one) held the crack at 2.1 m with p +160%.
 std::vector<char> update_apertures(const Model& m, const Eigen::VectorXd& u, FlowLattice& lat,
                                    const std::vector<int>& throat_bond,
-                                   const std::vector<int>& wet_pores) {
+                                   const std::vector<int>& wet_pores,
+                                   std::vector<char>* keep_open) {
   constexpr int kVoidLayers = 3;
   const int nt = lat.throats();
   auto broken = [&](int t) {
@@ -53,8 +54,10 @@ std::vector<char> update_apertures(const Model& m, const Eigen::VectorXd& u, Flo
     return b >= 0 && m.state[b] != BondState::kIntact;
   };
   std::vector<char> pore_cracked(lat.pores(), 0), void_open(nt, 0);
+  const bool keep = keep_open && static_cast<int>(keep_open->size()) == nt;
   for (int t = 0; t < nt; ++t)
-    if (broken(t)) {
+    if (broken(t) || (keep && (*keep_open)[t] && throat_bond[t] < 0)) {
+      if (!broken(t)) void_open[t] = 1;
       pore_cracked[lat.throat(t).a] = 1;
       pore_cracked[lat.throat(t).b] = 1;
     }
@@ -87,6 +90,7 @@ std::vector<char> update_apertures(const Model& m, const Eigen::VectorXd& u, Flo
       const bool joined = wet_root[cracks.find(lat.throat(t).a)];
       if (void_open[t] && !joined) void_open[t] = 0;
       wet[t] = joined && (broken(t) || void_open[t]);
+      if (keep && void_open[t] && wet[t]) (*keep_open)[t] = 1;
     }
   }
   // Which throats carry the crack, then each one's aperture and length along the crack.
@@ -654,6 +658,12 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
     const bool contacts_start = m.contacts_enabled;
     const std::size_t tethers_start = m.tethers.size();
     const std::vector<char> loose_tethered_start = loose_tethered;
+    // Voids that opened in an iteration of this step stay open for the rest of it
+    // (flow.voids_stay_open): a void's pair opening and closing from one coupling iteration
+    // to the next switched a whole branch of voids on and off, and the iteration cycled
+    // between the two states instead of converging (traced: rounds of the six-cluster scene
+    // at 2 576 discs stalled with 58 <-> 63 and 60 <-> 65 wet throats).
+    std::vector<char> keep_voids(scene.flow_voids_stay_open ? lat->throats() : 0, 0);
     bool rejected = false, burst_step = false;
     std::string reject_reason;
     std::vector<double> p_mech = p_start;
@@ -690,7 +700,8 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
           for (WellRt& wr : wells)
             for (ClusterRt& c : wr.clusters) c.vfrac_ref = cluster_fracture_volume(c);
           std::swap(m.state, state_start);
-          update_apertures(m, u, *lat, throat_bond, wet_pores);
+          update_apertures(m, u, *lat, throat_bond, wet_pores,
+                           keep_voids.empty() ? nullptr : &keep_voids);
           ss = fs.step(dt);
           r.flow_factorizations += ss.refactored;
           r.flow_rank1_columns += ss.rank1_updates;

@@ -184,6 +184,12 @@ const common::Schema& scene_schema() {
         "the time (docs/benchmarks.md). 0: every change updates or refactors the factor.");
     sf.min = 0;
     sf.max = 0.5;
+    s.boolean("flow.voids_stay_open", true,
+              "A void (an unbonded pair next to a wet crack) that opened in a coupling "
+              "iteration stays open, at the residual aperture if its pair has closed, until "
+              "the time step ends: without it, voids switching on and off between iterations "
+              "kept the iteration from converging (docs/benchmarks.md). false: each iteration "
+              "opens exactly the voids whose pair separates.");
     s.section("flow.coupling", "Flow-mechanics iterations within a time step.");
     auto& ci = s.integer("flow.coupling.max_iterations", 30, "Iteration limit per step.");
     ci.min = 1;
@@ -485,6 +491,7 @@ Scene from_config(const common::Config& c) {
                           "two stages pumping at the same time have different "
                           "viscosities; expected one fluid at a time");
   s.flow_stale_factor = c.number("flow.stale_factor");
+  s.flow_voids_stay_open = c.boolean("flow.voids_stay_open");
   s.coupling_max_iterations = static_cast<int>(c.integer("flow.coupling.max_iterations"));
   s.coupling_tolerance = c.number("flow.coupling.tolerance");
   s.coupling_relaxation = c.number("flow.coupling.relaxation");

@@ -402,6 +402,56 @@ TEST(FlowVerification, OnlyCracksJoinedToFluidOpenTheirVoids) {
   EXPECT_EQ(wet_open - wet_voids, static_cast<int>(cuts.size()));
 }
 
+// (e4) Voids kept open within a time step (flow.voids_stay_open). The wet crack of (e3)
+// opens its voids and flags them; when the crack closes again (u = 0) the flagged voids
+// stay open at the residual aperture (no opening of their own), while without the flags
+// only the broken throats stay. This is what keeps a coupling iteration from switching a
+// branch of voids on and off from one pass to the next.
+TEST(FlowVerification, VoidsFlaggedInAStepStayOpenWhenTheirPairCloses) {
+  const Packing p = packing(40, 20, 5);
+  Model m(p, MechParams{});
+  const Crack c = straight_crack();
+  const std::vector<CrackCut> cuts = cut_bonds(p, c);
+  ASSERT_GT(cuts.size(), 30u);
+  for (const CrackCut& cut : cuts) m.state[cut.bond] = BondState::kBroken;
+  const Eigen::VectorXd u_open = rigid_opening(p, c, 2e-4);
+  const Eigen::VectorXd u_shut = Eigen::VectorXd::Zero(u_open.size());
+  FlowParams fp;
+  fp.permeability = 1e-21;
+  FlowLattice L(p, fp);
+  const std::vector<int> throat_bond = throat_bonds(L);
+  int wet = -1;
+  for (int t = 0; t < L.throats() && wet < 0; ++t)
+    if (throat_bond[t] >= 0 && m.state[throat_bond[t]] == BondState::kBroken &&
+        std::abs(L.pore(L.throat(t).a).cx - 20) < 2)
+      wet = L.throat(t).a;
+  ASSERT_GE(wet, 0);
+  auto open_voids = [&] {
+    int voids = 0;
+    for (int t = 0; t < L.throats(); ++t) voids += L.is_open(t) && throat_bond[t] < 0;
+    return voids;
+  };
+  std::vector<char> keep(L.throats(), 0);
+  detail::update_apertures(m, u_open, L, throat_bond, {wet}, &keep);
+  const int opened = open_voids();
+  const long flagged = std::count(keep.begin(), keep.end(), 1);
+  ASSERT_GT(opened, 0);
+  EXPECT_EQ(flagged, opened);
+  detail::update_apertures(m, u_shut, L, throat_bond, {wet}, &keep);
+  const int kept = open_voids();
+  double largest_opening = 0;
+  for (int t = 0; t < L.throats(); ++t)
+    if (keep[t]) largest_opening = std::max(largest_opening, L.aperture(t));
+  detail::update_apertures(m, u_shut, L, throat_bond, {wet});
+  const int unkept = open_voids();
+  std::printf("voids: %d opened and flagged; with the crack shut %d stay (flags) / %d (none)\n",
+              opened, kept, unkept);
+  EXPECT_EQ(kept, opened);
+  EXPECT_EQ(largest_opening, 0.0);  // open at the residual aperture only
+  EXPECT_EQ(std::count(keep.begin(), keep.end(), 1), flagged);
+  EXPECT_EQ(unkept, 0);
+}
+
 // (f) Contrast 1e12 and more: nanodarcy matrix (1e-21 m^2) with an open fracture of
 // aperture 1 mm (k_f = b^2/12 = 8e-8 m^2), injection into the fracture while it grows
 // (throats open and apertures widen every step, so the fracture-volume sink and the

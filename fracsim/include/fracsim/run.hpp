@@ -103,9 +103,12 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& solver, Eigen::V
 // notch or one of wet_pores) opens with the pair's relative displacement normal to the local
 // crack; throat_bond[t] is the bond of throat t (-1: none). Returns per throat whether it is
 // part of a crack joined to fluid (a broken throat or an open void of such a crack).
+// keep_open (one flag per throat, or null): voids flagged stay open (wet) even where their
+// pair has closed again, and every void open and wet on return is flagged.
 std::vector<char> update_apertures(const Model& m, const Eigen::VectorXd& u, FlowLattice& lat,
                                    const std::vector<int>& throat_bond,
-                                   const std::vector<int>& wet_pores = {});
+                                   const std::vector<int>& wet_pores = {},
+                                   std::vector<char>* keep_open = nullptr);
 }  // namespace detail
 
 void write_outputs(const Scene& scene, const RunResult& r, const std::string& h5_path,
