@@ -116,10 +116,8 @@ int main(int argc, char** argv) {
       {"exact", "flow stale_factor 0 (every change into the factor; 0.1 is the default)", "",
        ", stale_factor: 0", "5 s"},
       {"stale03", "flow stale_factor 0.3", "", ", stale_factor: 0.3", "5 s"},
-      {"voids1",
-       "flow voids_stay_open false (each iteration opens exactly the voids whose pair separates; "
-       "true default)",
-       "", ", voids_stay_open: false", "5 s"},
+      {"voids1", "flow voids_stay_open true (voids opened in a step stay open; false default)", "",
+       ", voids_stay_open: true", "5 s"},
       {"relax1", "coupling relaxation 1 (the quasi-Newton's first step unrelaxed; 0.5 default)", "",
        ", coupling: {relaxation: 1.0}", "5 s"},
       {"grow3", "time.growth 3 (the step after a step without breaks; 1.5 default)", "", "",

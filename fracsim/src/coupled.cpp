@@ -658,11 +658,12 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
     const bool contacts_start = m.contacts_enabled;
     const std::size_t tethers_start = m.tethers.size();
     const std::vector<char> loose_tethered_start = loose_tethered;
-    // Voids that opened in an iteration of this step stay open for the rest of it
-    // (flow.voids_stay_open): a void's pair opening and closing from one coupling iteration
-    // to the next switched a whole branch of voids on and off, and the iteration cycled
-    // between the two states instead of converging (traced: rounds of the six-cluster scene
-    // at 2 576 discs stalled with 58 <-> 63 and 60 <-> 65 wet throats).
+    // With flow.voids_stay_open, voids that opened in an iteration of this step stay open
+    // for the rest of it: a void's pair opening and closing from one coupling iteration to
+    // the next switched a whole branch of voids on and off, and the iteration cycled between
+    // the two states instead of converging (traced: rounds of the six-cluster scene at 2 576
+    // discs stalled with 58 <-> 63 and 60 <-> 65 wet throats). Off by default: fluid then
+    // also reaches cracks that broken bonds do not join to their perforation.
     std::vector<char> keep_voids(scene.flow_voids_stay_open ? lat->throats() : 0, 0);
     bool rejected = false, burst_step = false;
     std::string reject_reason;

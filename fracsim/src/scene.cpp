@@ -184,12 +184,14 @@ const common::Schema& scene_schema() {
         "the time (docs/benchmarks.md). 0: every change updates or refactors the factor.");
     sf.min = 0;
     sf.max = 0.5;
-    s.boolean("flow.voids_stay_open", true,
-              "A void (an unbonded pair next to a wet crack) that opened in a coupling "
+    s.boolean("flow.voids_stay_open", false,
+              "true: a void (an unbonded pair next to a wet crack) that opened in a coupling "
               "iteration stays open, at the residual aperture if its pair has closed, until "
-              "the time step ends: without it, voids switching on and off between iterations "
-              "kept the iteration from converging (docs/benchmarks.md). false: each iteration "
-              "opens exactly the voids whose pair separates.");
+              "the time step ends; rounds then converge where voids switching on and off made "
+              "them cycle (six clusters at 10 303 discs: half the time), but fluid reaches "
+              "cracks through voids that broken bonds do not join to their perforation, so "
+              "per-cluster fracture measures can miss them (docs/benchmarks.md). false: each "
+              "iteration opens exactly the voids whose pair separates.");
     s.section("flow.coupling", "Flow-mechanics iterations within a time step.");
     auto& ci = s.integer("flow.coupling.max_iterations", 30, "Iteration limit per step.");
     ci.min = 1;

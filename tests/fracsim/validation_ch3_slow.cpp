@@ -24,29 +24,29 @@
 // deg: lattice noise, the anisotropy holds them straight); the spacing trend as a plain
 // decrease.
 //
-// MEASURED 2026-12-18, fourth session, at the code of 774721a (flow.voids_stay_open on;
-// `cases/ch3/seeds.py OUT --seeds 11,12,13,14,15 --jobs 2`, the same scenes and seeds
-// through `fracsim run`, 2 832 s of runs), mean |deviation| per seed 11 / 12 / 13 / 14 / 15
-// and the median, deg:
-//   40 ft  0.5:  1.8 /  7.0 /  1.7 /  3.8 /  2.7 -> 2.7
-//          0.9: 14.2 / 19.2 / 46.1 /  8.6 / 34.6 -> 19.2
-//   60 ft  0.5:  5.3 /  5.9 /  1.1 /  8.5 /  2.9 -> 5.3
-//          0.9:  4.8 /  8.2 /  1.3 / 52.4 / 11.8 -> 8.2
-//   80 ft  0.5: 43.3 /  1.2 /  1.4 /  1.3 /  5.6 -> 1.4
-//          0.9:  5.0 / 41.6 /  6.5 / 11.6 /  3.5 -> 6.5
-// So 0.9 deviates more than 0.5 at every spacing, by 16.5, 2.9 and 5.1 deg: the 5 deg
-// margin holds at 40 and 80 ft and FAILS AT 60 FT; the spacing trend at 0.9 holds (19.2 >
-// 8.2 > 6.5). Left failing at 60 ft, not loosened. The same five seeds at the code before
-// (0dabeed, voids switching per iteration) gave 2.8 / 18.6, 2.9 / 30.0, 4.8 / 6.7: the
-// margin failed at 80 ft and the spacing trend from 40 to 60 ft. Which assertion fails
-// moves with the code because single runs stray by tens of degrees (at 0.9 the signed
-// deviations run from -24 to +86 deg, not consistently away from each other; the median of
-// the pair means +19.2, -1.3, +5.9 deg at 40, 60, 80 ft): at 10 303 discs the stress
-// shadow's repulsion and its decay with spacing are near the scatter of the paths; what
-// is robust is that the weaker anisotropy lets the fractures turn. With three seeds (11-13,
-// 5e4f4e0) the medians were 2.8 / 8.9, 2.7 / 8.4, 4.9 / 6.7. Single-seed history (seed 11):
-// passed at 40 and 60 ft and failed at 80 ft on 2026-12-17; failed at every spacing after
-// the loose-piece tether and burst rule (2026-12-18).
+// MEASURED 2026-12-18, fourth session (`cases/ch3/seeds.py OUT --seeds 11,12,13,14,15
+// --jobs 2`, the same scenes and seeds through `fracsim run`; seeds 11-13 with the binary of
+// 5e4f4e0, 14-15 with that of 0dabeed: the numerics of the default, flow.voids_stay_open
+// false), mean |deviation| per seed 11 / 12 / 13 / 14 / 15 and the median, deg:
+//   40 ft  0.5:  2.8 /  7.0 /  1.7 /  2.4 /  7.0 -> 2.8
+//          0.9:  6.3 / 18.6 /  8.9 / 41.0 / 31.7 -> 18.6
+//   60 ft  0.5:  2.7 /  3.9 /  1.6 / 21.2 /  2.9 -> 2.9
+//          0.9:  4.8 /  8.4 / 60.2 / 30.0 / 31.9 -> 30.0
+//   80 ft  0.5: 43.3 /  4.9 /  1.4 /  3.5 /  4.8 -> 4.8
+//          0.9:  5.0 / 16.6 /  6.7 / 47.2 /  4.4 -> 6.7
+// So 0.9 deviates more than 0.5 at every spacing, by 15.8, 27.1 and 1.9 deg: the 5 deg
+// margin holds at 40 and 60 ft and FAILS AT 80 FT; the spacing trend at 0.9 FAILS from 40
+// to 60 ft (18.6 < 30.0) and holds from 60 to 80 ft. Both left failing, not loosened. With
+// flow.voids_stay_open true (774721a) the medians were 2.7 / 19.2, 5.3 / 8.2, 1.4 / 6.5:
+// the margin failed at 60 ft instead and the spacing trend held. Which assertion fails
+// moves with round-off-level changes because single runs stray by tens of degrees (at 0.9
+// the signed deviations run from -87 to +85 deg, not consistently away from each other; the
+// median of the pair means +17.2, -7.8, +6.7 deg at 40, 60, 80 ft): at 10 303 discs the
+// stress shadow's repulsion and its decay with spacing are near the scatter of the paths;
+// what is robust is that the weaker anisotropy lets the fractures turn. With three seeds
+// (11-13) the medians were 2.8 / 8.9, 2.7 / 8.4, 4.9 / 6.7 and only the 80 ft margin failed.
+// Single-seed history (seed 11): passed at 40 and 60 ft and failed at 80 ft on 2026-12-17;
+// failed at every spacing after the loose-piece tether and burst rule (2026-12-18).
 #include <gtest/gtest.h>
 
 #include <algorithm>

@@ -42,8 +42,8 @@ struct Scene {
   double viscosity = 1e-3, fluid_compressibility = 4.5e-10;
   double permeability = 0, porosity = 0.1, rock_compressibility = 0;
   double residual_aperture = 0;
-  double flow_stale_factor = 0;      // FlowSolverOptions::stale_tolerance
-  bool flow_voids_stay_open = true;  // voids opened in a step stay open until it ends
+  double flow_stale_factor = 0;       // FlowSolverOptions::stale_tolerance
+  bool flow_voids_stay_open = false;  // voids opened in a step stay open until it ends
   struct Injection {
     double x = 0, y = 0, rate = 0;  // m, m, m^3/s over the thickness
   };
