@@ -147,6 +147,10 @@ TEST(Ch3, TwoSimultaneousFracturesDeviateMoreAtLowAnisotropyAndCloseSpacing) {
 // bonds (the notch is cut, not broken; 1-2 breaks at a perforation are its damage).
 // MEASURED 2026-12-17 (seed 11, 10 303 discs): 10 cP 3 initiated, mean length 21.0 m;
 // 800 cP 4 initiated, 15.2 m. Threshold: at least as many, and a shorter mean length.
+// MEASURED 2026-12-18, fourth session (d8cf02f, this test alone): 10 cP 4 initiated,
+// 15.1703 m; 800 cP 4 initiated, 15.1711 m: FAILS (not shorter), the 80x viscosity leaves
+// the pattern unchanged to 1 mm in the mean length. With flow.voids_stay_open true: 3 and 3
+// clusters, 18.5 and 22.5 m (fails too).
 TEST(Ch3, HighViscosityInitiatesMoreClustersWithShorterFractures) {
   struct Count {
     int initiated = 0;
