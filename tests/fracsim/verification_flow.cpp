@@ -350,6 +350,32 @@ TEST(FlowVerification, CrackOpenedByDisplacementsCarriesParallelPlateFlow) {
   EXPECT_LT(st.balance.relative_error(), fracpipe::tol::kMassBalance);
 }
 
+namespace {
+
+// The straight crack of straight_crack() in a 40 m x 20 m packing, its bonds broken by the
+// mechanics (not pre-cut), for the tests of which voids open (e3, e4).
+struct BrokenStraightCrack {
+  Packing p = packing(40, 20, 5);
+  Model m{p, MechParams{}};
+  Crack c = straight_crack();
+  std::vector<CrackCut> cuts = cut_bonds(p, c);
+  BrokenStraightCrack() {
+    for (const CrackCut& cut : cuts) m.state[cut.bond] = BondState::kBroken;
+  }
+};
+
+// A pore of a broken throat near x = 20 m (the crack's middle); -1 if none.
+int broken_pore_near_middle(const FlowLattice& L, const std::vector<int>& throat_bond,
+                            const Model& m) {
+  for (int t = 0; t < L.throats(); ++t)
+    if (throat_bond[t] >= 0 && m.state[throat_bond[t]] == BondState::kBroken &&
+        std::abs(L.pore(L.throat(t).a).cx - 20) < 2)
+      return L.throat(t).a;
+  return -1;
+}
+
+}  // namespace
+
 // (e3) Which cracks open their voids. The same rigidly opened crack, its bonds broken by
 // the mechanics (not pre-cut): with no pore of it holding fluid it is a dry crack (a wall
 // crack, a break away from the fracture), whose voids stay shut and only its broken
@@ -357,15 +383,14 @@ TEST(FlowVerification, CrackOpenedByDisplacementsCarriesParallelPlateFlow) {
 // (measured: -240 MPa of suction ran a 21 000-disc scene away). Named as wet through one
 // of its pores, the same crack opens its voids and carries its parallel-plate flow.
 TEST(FlowVerification, OnlyCracksJoinedToFluidOpenTheirVoids) {
-  const Packing p = packing(40, 20, 5);
-  Model m(p, MechParams{});
-  const Crack c = straight_crack();
-  const std::vector<CrackCut> cuts = cut_bonds(p, c);
+  BrokenStraightCrack b;
+  const Packing& p = b.p;
+  Model& m = b.m;
+  const std::vector<CrackCut>& cuts = b.cuts;
   ASSERT_GT(cuts.size(), 30u);
-  for (const CrackCut& cut : cuts) m.state[cut.bond] = BondState::kBroken;
   m.contacts_enabled = true;
   const double w = 2e-4;
-  const Eigen::VectorXd u = rigid_opening(p, c, w);
+  const Eigen::VectorXd u = rigid_opening(p, b.c, w);
   FlowParams fp;
   fp.permeability = 1e-21;
   FlowLattice L(p, fp);
@@ -384,11 +409,7 @@ TEST(FlowVerification, OnlyCracksJoinedToFluidOpenTheirVoids) {
   int dry_voids = 0;
   const int dry_open = count_open(dry_voids);
   // A pore of the crack near its middle, named as holding fluid.
-  int wet = -1;
-  for (int t = 0; t < L.throats() && wet < 0; ++t)
-    if (throat_bond[t] >= 0 && m.state[throat_bond[t]] == BondState::kBroken &&
-        std::abs(L.pore(L.throat(t).a).cx - 20) < 2)
-      wet = L.throat(t).a;
+  const int wet = broken_pore_near_middle(L, throat_bond, m);
   ASSERT_GE(wet, 0);
   detail::update_apertures(m, u, L, throat_bond, {wet});
   int wet_voids = 0;
@@ -408,23 +429,17 @@ TEST(FlowVerification, OnlyCracksJoinedToFluidOpenTheirVoids) {
 // only the broken throats stay. This is what keeps a coupling iteration from switching a
 // branch of voids on and off from one pass to the next.
 TEST(FlowVerification, VoidsFlaggedInAStepStayOpenWhenTheirPairCloses) {
-  const Packing p = packing(40, 20, 5);
-  Model m(p, MechParams{});
-  const Crack c = straight_crack();
-  const std::vector<CrackCut> cuts = cut_bonds(p, c);
-  ASSERT_GT(cuts.size(), 30u);
-  for (const CrackCut& cut : cuts) m.state[cut.bond] = BondState::kBroken;
-  const Eigen::VectorXd u_open = rigid_opening(p, c, 2e-4);
+  BrokenStraightCrack b;
+  const Packing& p = b.p;
+  const Model& m = b.m;
+  ASSERT_GT(b.cuts.size(), 30u);
+  const Eigen::VectorXd u_open = rigid_opening(p, b.c, 2e-4);
   const Eigen::VectorXd u_shut = Eigen::VectorXd::Zero(u_open.size());
   FlowParams fp;
   fp.permeability = 1e-21;
   FlowLattice L(p, fp);
   const std::vector<int> throat_bond = throat_bonds(L);
-  int wet = -1;
-  for (int t = 0; t < L.throats() && wet < 0; ++t)
-    if (throat_bond[t] >= 0 && m.state[throat_bond[t]] == BondState::kBroken &&
-        std::abs(L.pore(L.throat(t).a).cx - 20) < 2)
-      wet = L.throat(t).a;
+  const int wet = broken_pore_near_middle(L, throat_bond, m);
   ASSERT_GE(wet, 0);
   auto open_voids = [&] {
     int voids = 0;
