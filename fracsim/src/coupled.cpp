@@ -616,7 +616,7 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
     if (!wr.w->cemented)
       wet_pores.insert(wet_pores.end(), wr.wall_pores.begin(), wr.wall_pores.end());
   }
-  update_apertures(m, u, *lat, throat_bond, wet_pores);
+  std::vector<char> wet = update_apertures(m, u, *lat, throat_bond, wet_pores);
   {
     // Pores start at 0, those of a crack filled before pumping at its fluid pressure.
     std::vector<double> p0(lat->pores(), 0.0);
@@ -846,7 +846,7 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
                    dt);
       continue;
     }
-    const std::vector<char> wet = update_apertures(m, u, *lat, throat_bond, wet_pores);
+    wet = update_apertures(m, u, *lat, throat_bond, wet_pores);
     const double err = ss.balance.relative_error();
     r.max_mass_balance_error = std::max(r.max_mass_balance_error, err);
     if (!std::isfinite(err) || err > 1e-8)
@@ -941,6 +941,12 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
     r.pore_y[k] = lat->pore(k).cy;
   }
   r.pore_pressure = fs.pressure();
+  // The voids (bondless pairs) open and wet at the end: they join a perforation to cracks
+  // its fluid reached through them (fracture_summary follows them).
+  r.wet_voids.clear();
+  for (int th = 0; th < lat->throats(); ++th)
+    if (wet[th] && throat_bond[th] < 0)
+      r.wet_voids.push_back({lat->throat(th).i, lat->throat(th).j});
 }
 
 }  // namespace fracsim::detail

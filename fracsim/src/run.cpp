@@ -158,7 +158,7 @@ Snapshot detail::take_snapshot(const Model& m, const Eigen::VectorXd& u, double 
   return s;
 }
 
-namespace {
+namespace detail {
 
 // Per source (injection point or perforation cluster): the broken and pre-cut bonds
 // that are nearer to it than to any other source along the crack network (the perforation
@@ -171,14 +171,19 @@ nlohmann::json fracture_summary(const Scene& scene, const RunResult& r, const Mo
   // The cracked bonds (broken, and pre-cut ones such as perforation notches) form a graph:
   // two are joined when their midpoints lie within 3 r_max (a crack runs between particles,
   // so consecutive cracked bonds need not share a particle; those that do are that close).
+  // The voids that hold fluid at the end (r.wet_voids) are nodes of the graph too, so a
+  // crack the cluster's fluid reached through a stretch of voids (a crack passes bondless
+  // pairs; with flow.voids_stay_open such a stretch can be longer than the 3 r_max link)
+  // is that cluster's; they only connect: lengths and apertures are of cracked bonds.
   std::vector<int> cracked;
   for (int b = 0; b < m.bonds(); ++b)
     if (m.state[b] != BondState::kIntact) cracked.push_back(b);
-  const std::size_t nc = cracked.size();
-  std::vector<std::array<double, 2>> mid(nc);
-  for (std::size_t q = 0; q < nc; ++q) {
-    const Bond& bd = p.bonds[cracked[q]];
-    mid[q] = {0.5 * (p.x[bd.i] + p.x[bd.j]), 0.5 * (p.y[bd.i] + p.y[bd.j])};
+  const std::size_t nc = cracked.size(), nn = nc + r.wet_voids.size();
+  std::vector<std::array<double, 2>> mid(nn);
+  for (std::size_t q = 0; q < nn; ++q) {
+    const auto [i, j] = q < nc ? std::array<int, 2>{p.bonds[cracked[q]].i, p.bonds[cracked[q]].j}
+                               : r.wet_voids[q - nc];
+    mid[q] = {0.5 * (p.x[i] + p.x[j]), 0.5 * (p.y[i] + p.y[j])};
   }
   const double h = 3 * scene.packing.r_max;
   std::map<std::pair<long, long>, std::vector<int>> cells;
@@ -186,17 +191,17 @@ nlohmann::json fracture_summary(const Scene& scene, const RunResult& r, const Mo
     return std::pair<long, long>{std::lround(std::floor(c[0] / h)),
                                  std::lround(std::floor(c[1] / h))};
   };
-  for (std::size_t q = 0; q < nc; ++q) cells[cell_of(mid[q])].push_back(static_cast<int>(q));
+  for (std::size_t q = 0; q < nn; ++q) cells[cell_of(mid[q])].push_back(static_cast<int>(q));
   // Each cracked bond belongs to the source nearest to it along that graph (multi-source
   // Dijkstra, path length through the midpoints, seeded by the bonds within 4 r_max of each
   // source). Fractures of two clusters that have joined are so split where their paths
   // from the clusters meet, instead of both clusters reporting the joined whole.
-  std::vector<double> dist(nc, std::numeric_limits<double>::infinity());
-  std::vector<int> owner(nc, -1);
+  std::vector<double> dist(nn, std::numeric_limits<double>::infinity());
+  std::vector<int> owner(nn, -1);
   using Item = std::pair<double, int>;
   std::priority_queue<Item, std::vector<Item>, std::greater<>> queue;
   for (std::size_t k = 0; k < r.sources.size(); ++k)
-    for (std::size_t q = 0; q < nc; ++q) {
+    for (std::size_t q = 0; q < nn; ++q) {
       const double d = std::hypot(mid[q][0] - r.sources[k].x, mid[q][1] - r.sources[k].y);
       if (d < 4 * scene.packing.r_max && d < dist[q]) {
         dist[q] = d;
@@ -288,7 +293,7 @@ nlohmann::json fracture_summary(const Scene& scene, const RunResult& r, const Mo
   return out;
 }
 
-}  // namespace
+}  // namespace detail
 
 RunResult simulate(const Scene& scene, const RunOptions& opt) {
   RunResult r;
@@ -486,7 +491,7 @@ RunResult simulate(const Scene& scene, const RunOptions& opt) {
     j["end_time_s"] = r.end_time;
     j["stop_reason"] = r.stop_reason.empty() ? "end of the scene's time" : r.stop_reason;
   }
-  j["fractures"] = fracture_summary(scene, r, m, u);
+  j["fractures"] = detail::fracture_summary(scene, r, m, u);
   nlohmann::json cracks = nlohmann::json::array();
   for (const CrackResult& cr : r.cracks) {
     double wmax = 0;

@@ -467,6 +467,57 @@ TEST(FlowVerification, VoidsFlaggedInAStepStayOpenWhenTheirPairCloses) {
   EXPECT_EQ(unkept, 0);
 }
 
+// (e5) A cluster's fracture follows the fluid through voids (summary.json "fractures"). A
+// broken crack from x = 25 m to the sample's end and a source at x = 10 m on its line,
+// farther from any cracked bond than the 4 r_max that seeds a source: alone, the crack is
+// no one's. Joined to the source by a stretch of wet voids at the end of the run
+// (r.wet_voids; here the pairs the line crosses between x = 10 and 25 m), it is the
+// source's: its broken bonds and length, not the voids', are what is reported (measured on
+// a six-cluster scene with flow.voids_stay_open: a 41.5 m crack was reported as 2.9 m).
+TEST(FlowVerification, FractureOfASourceFollowsItsWetVoids) {
+  BrokenStraightCrack b;
+  const Packing& p = b.p;
+  Model& m = b.m;
+  std::vector<std::array<int, 2>> bridge;
+  long broken = 0;
+  double lo = 1e300, hi = -1e300;
+  for (const CrackCut& cut : b.cuts) {
+    const Bond& bd = p.bonds[cut.bond];
+    const double x = 0.5 * (p.x[bd.i] + p.x[bd.j]);
+    if (x < 25) {
+      m.state[cut.bond] = BondState::kIntact;
+      if (x > 10) bridge.push_back({bd.i, bd.j});
+    } else {
+      ++broken;
+      lo = std::min(lo, x);
+      hi = std::max(hi, x);
+    }
+  }
+  ASSERT_GT(broken, 10);
+  ASSERT_GT(bridge.size(), 10u);
+  Scene scene;
+  scene.packing.r_max = 0.6;
+  RunResult r;
+  r.packing = p;
+  r.sources = {{"S", 10.0, b.c.cy}};
+  const Eigen::VectorXd u = rigid_opening(p, b.c, 2e-4);
+  const nlohmann::json alone = detail::fracture_summary(scene, r, m, u);
+  r.wet_voids = bridge;
+  const nlohmann::json joined = detail::fracture_summary(scene, r, m, u);
+  std::printf(
+      "crack %.2f-%.2f m, %ld broken bonds; alone: %s broken, %.2f m; through %zu voids: "
+      "%s broken, %.2f m\n",
+      lo, hi, broken, alone[0]["broken_bonds"].dump().c_str(), alone[0]["length_m"].get<double>(),
+      bridge.size(), joined[0]["broken_bonds"].dump().c_str(), joined[0]["length_m"].get<double>());
+  EXPECT_EQ(alone[0]["broken_bonds"].get<long>(), 0);
+  EXPECT_EQ(joined[0]["broken_bonds"].get<long>(), broken);
+  // The broken bonds' midpoints span lo..hi along x (the crack is straight along x).
+  EXPECT_NEAR(joined[0]["length_m"].get<double>(), hi - lo, 0.05 * (hi - lo));
+  // Largest opening along a broken pair's axis: 2e-4 m times the cosine of the most nearly
+  // normal pair's tilt (within 1%).
+  EXPECT_NEAR(joined[0]["max_aperture_m"].get<double>(), 2e-4, 2e-6);
+}
+
 // (f) Contrast 1e12 and more: nanodarcy matrix (1e-21 m^2) with an open fracture of
 // aperture 1 mm (k_f = b^2/12 = 8e-8 m^2), injection into the fracture while it grows
 // (throats open and apertures widen every step, so the fracture-volume sink and the

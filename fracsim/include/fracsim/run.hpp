@@ -2,6 +2,7 @@
 // `fracsim run`: the whole simulation of a scene, step by named step (genesis ->
 // calibration -> in-situ stress -> cracks -> load steps of equilibrate-and-break), each
 // timed, then the output folder (result.h5, result.xdmf, summary.json).
+#include <array>
 #include <string>
 #include <vector>
 
@@ -65,6 +66,8 @@ struct RunResult {
   std::vector<WellboreSeries> wellbores;
   std::vector<FractureSource> sources;
   std::vector<double> pore_x, pore_y, pore_pressure;
+  // Particle pairs without a bond whose void is open and holds fluid at the end.
+  std::vector<std::array<int, 2>> wet_voids;
   double max_mass_balance_error = 0;  // largest per-step relative error
   double cumulative_mass_balance_error = 0;
   long flow_steps = 0, time_step_cuts = 0, coupling_passes = 0;
@@ -109,6 +112,11 @@ std::vector<char> update_apertures(const Model& m, const Eigen::VectorXd& u, Flo
                                    const std::vector<int>& throat_bond,
                                    const std::vector<int>& wet_pores = {},
                                    std::vector<char>* keep_open = nullptr);
+// summary.json's "fractures": per source (point source or perforation cluster) the cracked
+// bonds nearest to it along the crack network (cracked bonds and r.wet_voids), their
+// length along the principal axis, reach, tip, largest aperture and deviation from S_Hmax.
+nlohmann::json fracture_summary(const Scene& scene, const RunResult& r, const Model& m,
+                                const Eigen::VectorXd& u);
 }  // namespace detail
 
 void write_outputs(const Scene& scene, const RunResult& r, const std::string& h5_path,
