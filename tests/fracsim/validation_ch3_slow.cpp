@@ -151,6 +151,11 @@ TEST(Ch3, TwoSimultaneousFracturesDeviateMoreAtLowAnisotropyAndCloseSpacing) {
 // 15.1703 m; 800 cP 4 initiated, 15.1711 m: FAILS (not shorter), the 80x viscosity leaves
 // the pattern unchanged to 1 mm in the mean length. With flow.voids_stay_open true: 3 and 3
 // clusters, 18.5 and 22.5 m (fails too).
+// WHY (2026-12-18, fifth session, `cases/ch3/viscosity.py`, table in cases/ch3/README.md):
+// with the lattice's K_Ic at this resolution (19.9 MPa m^0.5) 800 cP gives K_m 1.5-2.3 and
+// a viscous loss of 1.1 MPa at the wellbore, while a perforation breaks down about 28 MPa
+// above the pressure a running fracture holds; the pattern changes only between 8 000 and
+// 80 000 cP, where the loss makes up that excess. Left as the issue states it.
 TEST(Ch3, HighViscosityInitiatesMoreClustersWithShorterFractures) {
   struct Count {
     int initiated = 0;
