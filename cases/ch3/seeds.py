@@ -4,9 +4,11 @@ a near-chaotic fracture pattern, so a trend is judged on the median over seeds.
 
   cases/ch3/seeds.py OUT_DIR [--seeds 11,12,13] [--radius-scale 2] [--jobs 1]
                      [--fracsim build/fracsim/fracsim] [--scenes two_simultaneous]
+                     [--flow KEY=VALUE ...]
 
 Runs cases/ch3/full/<scene>*.yaml with the radii multiplied by --radius-scale (2: the slow
-test's 10 303 discs) and `seed:` replaced, skipping runs whose summary.json exists; then
+test's 10 303 discs) and `seed:` replaced (and each --flow key added to the scene's `flow:` map, e.g.
+--flow voids_stay_open=true), skipping runs whose summary.json exists; then
 writes OUT_DIR/seeds.md and OUT_DIR/seeds.csv: per scene and seed the pair's mean
 |tip deviation| (cases/ch3/trends.py), and per scene the median and mean over the seeds.
 """
@@ -28,8 +30,15 @@ sys.path.insert(0, HERE)
 from trends import trends  # noqa: E402
 
 
-def scene_text(path, scale, seed):
+def scene_text(path, scale, seed, flow=()):
     text = open(path).read()
+    for kv in flow:
+        key, _, value = kv.partition("=")
+        if not key or not value:
+            sys.exit(f"--flow {kv}: expected KEY=VALUE")
+        text, n = re.subn(r"(?m)^flow: \{", f"flow: {{{key}: {value}, ", text)
+        if n != 1:
+            sys.exit(f"{path}: expected one top-level 'flow: {{...}}' line for --flow {kv}")
     text = re.sub(r"particles: \{r_min: 0\.4 ft, r_max: 0\.6 ft\}",
                   f"particles: {{r_min: {0.4 * scale:g} ft, r_max: {0.6 * scale:g} ft}}", text)
     text = re.sub(r", 0\.6 ft\]", f", {0.6 * scale:g} ft]", text)  # the well on the bottom row
@@ -47,7 +56,7 @@ def run_one(a, path, seed):
     run_dir = os.path.join(folder, name)
     if not os.path.exists(os.path.join(run_dir, "summary.json")):
         with open(scene, "w") as f:
-            f.write(scene_text(path, a.radius_scale, seed))
+            f.write(scene_text(path, a.radius_scale, seed, a.flow))
         t0 = time.monotonic()
         with open(run_dir + ".log", "w") as log:
             rc = subprocess.run([a.fracsim, "run", scene, "--out", run_dir, "--quiet"],
@@ -70,6 +79,7 @@ def main():
     ap.add_argument("--jobs", type=int, default=1)
     ap.add_argument("--fracsim", default=os.path.join(ROOT, "build/fracsim/fracsim"))
     ap.add_argument("--scenes", default="two_simultaneous")
+    ap.add_argument("--flow", action="append", default=[], metavar="KEY=VALUE")
     a = ap.parse_args()
     seeds = [int(s) for s in a.seeds.split(",")]
     paths = sorted(glob.glob(os.path.join(ROOT, "cases/ch3/full", a.scenes + "*.yaml")))
