@@ -10,7 +10,8 @@ Runs cases/ch3/full/<scene>*.yaml with the radii multiplied by --radius-scale (2
 test's 10 303 discs) and `seed:` replaced (and each --flow key added to the scene's `flow:` map, e.g.
 --flow voids_stay_open=true), skipping runs whose summary.json exists; then
 writes OUT_DIR/seeds.md and OUT_DIR/seeds.csv: per scene and seed the pair's mean
-|tip deviation| (cases/ch3/trends.py), and per scene the median and mean over the seeds.
+|tip deviation| (two_simultaneous) or the second tip's horizontal distance to the first
+cluster (two_sequential; cases/ch3/trends.py), and per scene the median and mean.
 """
 import argparse
 import csv
@@ -95,8 +96,10 @@ def main():
         dev = None
         if row and "away_deg" in row:
             dev = sum(abs(x) for x in row["away_deg"]) / 2
+        elif row and "second_tip_to_first_cluster_m" in row:
+            dev = row["second_tip_to_first_cluster_m"]
         table.setdefault(name, {})[seed] = dev
-        rows.append({"scene": name, "seed": seed, "mean_abs_dev_deg": dev,
+        rows.append({"scene": name, "seed": seed, "measure": dev,
                      "away_deg": row.get("away_deg") if row else None,
                      "length_m": row.get("length_m") if row else None,
                      "breaks": row.get("breaks") if row else None,
@@ -105,7 +108,9 @@ def main():
         w = csv.DictWriter(f, fieldnames=list(rows[0].keys()))
         w.writeheader()
         w.writerows(rows)
-    lines = [f"# Two-cluster deviation over seeds ({platform.node()}, {time.strftime('%Y-%m-%d %H:%M')})",
+    lines = [f"# Two-cluster measure over seeds ({platform.node()}, {time.strftime('%Y-%m-%d %H:%M')})",
+             "", "two_simultaneous: the pair's mean |tip deviation| (deg); two_sequential: the "
+             "second fracture's tip to the first cluster, horizontally (m).",
              "", "`" + " ".join(sys.argv) + "`", "",
              "| scene | " + " | ".join(f"seed {s}" for s in seeds) + " | median | mean |",
              "|---|" + "---|" * (len(seeds) + 2)]
@@ -119,7 +124,7 @@ def main():
     with open(os.path.join(a.out, "seeds.md"), "w") as f:
         f.write(text)
     print(text)
-    return 0 if all(r["mean_abs_dev_deg"] is not None for r in rows) else 1
+    return 0 if all(r["measure"] is not None for r in rows) else 1
 
 
 if __name__ == "__main__":

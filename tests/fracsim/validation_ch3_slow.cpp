@@ -45,6 +45,8 @@
 // stress shadow's repulsion and its decay with spacing are near the scatter of the paths;
 // what is robust is that the weaker anisotropy lets the fractures turn. With three seeds
 // (11-13) the medians were 2.8 / 8.9, 2.7 / 8.4, 4.9 / 6.7 and only the 80 ft margin failed.
+// Remeasured 2026-12-18, fifth session, after fractures follow wet voids (c58eeb0, same
+// command): all 30 values as above, to the 0.1 deg printed.
 // Single-seed history (seed 11): passed at 40 and 60 ft and failed at 80 ft on 2026-12-17;
 // failed at every spacing after the loose-piece tether and burst rule (2026-12-18).
 #include <gtest/gtest.h>
