@@ -49,6 +49,21 @@ def scene_text(path, scale, seed, flow=()):
     return text
 
 
+def run_fracsim(fracsim, scene, run_dir):
+    """`fracsim run SCENE --out RUN_DIR --quiet`, its output in RUN_DIR.log and its wall time
+    in RUN_DIR.wall; skipped when RUN_DIR/summary.json exists. Returns the exit code."""
+    if os.path.exists(os.path.join(run_dir, "summary.json")):
+        return 0
+    t0 = time.monotonic()
+    with open(run_dir + ".log", "w") as log:
+        rc = subprocess.run([fracsim, "run", scene, "--out", run_dir, "--quiet"],
+                            stdout=log, stderr=subprocess.STDOUT).returncode
+    if rc == 0:
+        with open(run_dir + ".wall", "w") as f:
+            f.write(f"{time.monotonic() - t0:.1f}\n")
+    return rc
+
+
 def run_one(a, path, seed):
     name = os.path.basename(path)[:-5]
     folder = os.path.join(a.out, f"seed{seed}")
@@ -58,15 +73,10 @@ def run_one(a, path, seed):
     if not os.path.exists(os.path.join(run_dir, "summary.json")):
         with open(scene, "w") as f:
             f.write(scene_text(path, a.radius_scale, seed, a.flow))
-        t0 = time.monotonic()
-        with open(run_dir + ".log", "w") as log:
-            rc = subprocess.run([a.fracsim, "run", scene, "--out", run_dir, "--quiet"],
-                                stdout=log, stderr=subprocess.STDOUT).returncode
-        if rc != 0:
-            print(f"{name} seed {seed}: fracsim exited {rc}; log {run_dir}.log", file=sys.stderr)
-            return name, seed, None, None
-        with open(run_dir + ".wall", "w") as f:
-            f.write(f"{time.monotonic() - t0:.1f}\n")
+    rc = run_fracsim(a.fracsim, scene, run_dir)
+    if rc != 0:
+        print(f"{name} seed {seed}: fracsim exited {rc}; log {run_dir}.log", file=sys.stderr)
+        return name, seed, None, None
     row = trends(run_dir)
     wall = open(run_dir + ".wall").read().strip() if os.path.exists(run_dir + ".wall") else ""
     return name, seed, row, wall

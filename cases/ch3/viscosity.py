@@ -20,7 +20,6 @@ import math
 import os
 import platform
 import re
-import subprocess
 import sys
 import time
 from concurrent.futures import ThreadPoolExecutor
@@ -30,7 +29,7 @@ import h5py
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
 sys.path.insert(0, HERE)
-from seeds import scene_text  # noqa: E402
+from seeds import run_fracsim, scene_text  # noqa: E402
 from trends import trends  # noqa: E402
 
 FT = 0.3048
@@ -38,16 +37,9 @@ BBL = 0.158987294928
 
 
 def run(fracsim, scene, out):
-    if os.path.exists(os.path.join(out, "summary.json")):
-        return
-    t0 = time.monotonic()
-    with open(out + ".log", "w") as log:
-        rc = subprocess.run([fracsim, "run", scene, "--out", out, "--quiet"], stdout=log,
-                            stderr=subprocess.STDOUT).returncode
+    rc = run_fracsim(fracsim, scene, out)
     if rc != 0:
         sys.exit(f"{scene}: fracsim exited {rc}; log {out}.log")
-    with open(out + ".wall", "w") as f:
-        f.write(f"{time.monotonic() - t0:.1f}\n")
 
 
 def measure_kic(fracsim, out_dir, r_min, r_max, seed):

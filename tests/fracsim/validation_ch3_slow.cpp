@@ -119,6 +119,20 @@ double mean_abs_deviation_deg(const std::string& name, long seed) {
 // The packings of the two-cluster trend: each run is one sample of a near-chaotic pattern.
 constexpr long kSeeds[] = {11, 12, 13, 14, 15};
 
+// The median of measure(seed) over kSeeds, leaving out NaN (a run without two fractures,
+// already an EXPECT failure); NaN, and a failure, if no seed gave a value.
+template <class Measure>
+double median_over_seeds(const std::string& name, Measure measure) {
+  std::vector<double> v;
+  for (long seed : kSeeds)
+    if (const double d = measure(seed); std::isfinite(d)) v.push_back(d);
+  EXPECT_FALSE(v.empty()) << name << ": no seed gave two fractures";
+  if (v.empty()) return NAN;
+  std::sort(v.begin(), v.end());
+  std::printf("%s: median over %zu seeds %.2f\n", name.c_str(), v.size(), v[v.size() / 2]);
+  return v[v.size() / 2];
+}
+
 }  // namespace
 
 TEST(Ch3, TwoSimultaneousFracturesDeviateMoreAtLowAnisotropyAndCloseSpacing) {
@@ -128,13 +142,8 @@ TEST(Ch3, TwoSimultaneousFracturesDeviateMoreAtLowAnisotropyAndCloseSpacing) {
     for (double ratio : {0.5, 0.9}) {
       const std::string name = "two_simultaneous_" + std::to_string(spacing) + "ft_ratio" +
                                (ratio < 0.7 ? "0.5" : "0.9");
-      std::vector<double> v;
-      for (long seed : kSeeds)
-        if (const double d = mean_abs_deviation_deg(name, seed); std::isfinite(d)) v.push_back(d);
-      ASSERT_FALSE(v.empty()) << name << ": no seed gave two fractures";
-      std::sort(v.begin(), v.end());
-      dev[spacing][ratio] = v[v.size() / 2];
-      std::printf("%s: median over %zu seeds %.1f deg\n", name.c_str(), v.size(), v[v.size() / 2]);
+      dev[spacing][ratio] =
+          median_over_seeds(name, [&](long seed) { return mean_abs_deviation_deg(name, seed); });
     }
   for (int spacing : {40, 60, 80})
     EXPECT_GT(dev[spacing][0.9], dev[spacing][0.5] + 5.0) << spacing << " ft";
@@ -212,15 +221,8 @@ TEST(Ch3, FreeTreatmentBringsTheSecondSequentialFractureCloser) {
                 fr[1].at("length_m").get<double>());
     return d;
   };
-  auto median = [&](const std::string& name) -> double {
-    std::vector<double> v;
-    for (long seed : kSeeds)
-      if (const double d = distance(name, seed); std::isfinite(d)) v.push_back(d);
-    EXPECT_FALSE(v.empty()) << name << ": no seed gave two fractures";
-    if (v.empty()) return NAN;
-    std::sort(v.begin(), v.end());
-    std::printf("%s: median over %zu seeds %.2f m\n", name.c_str(), v.size(), v[v.size() / 2]);
-    return v[v.size() / 2];
+  auto median = [&](const std::string& name) {
+    return median_over_seeds(name, [&](long seed) { return distance(name, seed); });
   };
   const double fixed = median("two_sequential_30ft_fixed");
   const double free = median("two_sequential_30ft_free");
