@@ -666,6 +666,7 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
     // also reaches cracks that broken bonds do not join to their perforation.
     std::vector<char> keep_voids(scene.flow_voids_stay_open ? lat->throats() : 0, 0);
     bool rejected = false, burst_step = false;
+    int burst_at_container = -1;  // a bond at the container broken in a kept burst
     std::string reject_reason;
     std::vector<double> p_mech = p_start;
     StepStats ss;
@@ -818,6 +819,34 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
         break;
       }
       r.final_residual = bs.last.residual;
+      if (burst_step) {
+        // Where the round broke: the extent of its breaks and how many in shear.
+        double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
+        long shear = 0;
+        for (std::size_t e = r.events.size() - bs.breaks; e < r.events.size(); ++e) {
+          const Event& ev = r.events[e];
+          x0 = std::min(x0, ev.x), x1 = std::max(x1, ev.x);
+          y0 = std::min(y0, ev.y), y1 = std::max(y1, ev.y);
+          shear += ev.mode == 1;
+          const Bond& bd = pk.bonds[ev.bond];
+          if (burst_at_container < 0 && (at_container[bd.i] || at_container[bd.j]))
+            burst_at_container = ev.bond;
+        }
+        if (bs.breaks > 0)
+          spdlog::info(
+              "t = {:.4g} s: unstable burst, round {}: {} break(s) ({} shear) in x "
+              "{:.4g}..{:.4g}, y {:.4g}..{:.4g} m; {} in the step, {} coupling passes",
+              t + dt, round, bs.breaks, shear, x0, x1, y0, y1, r.events.size() - events_start,
+              passes);
+        // An unstable burst that breaks bonds at the container ends the step, and with
+        // time.stop_at_boundary the run (below). Whether or not the fluid has followed it
+        // there: the walls hold the far field by imposed displacements, and the rounds that
+        // followed only crushed the rock against them (measured: the six-cluster scene at
+        // 800 cP, full resolution, t = 75.8 s: rounds of 51 breaks between the last
+        // cluster's fracture and the right wall, x 53-60.8 m of 61, with the pieces broken
+        // loose growing from 36 to 363 over 40 minutes).
+        if (scene.stop_at_boundary && burst_at_container >= 0) break;
+      }
       if (bs.breaks == 0 || round >= 20) break;
     }
     if (rejected) {
@@ -912,6 +941,14 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
                 m.packing().x[i], m.packing().y[i], t);
             break;
           }
+      }
+      if (r.stop_reason.empty() && burst_at_container >= 0) {
+        const Bond& bd = pk.bonds[burst_at_container];
+        r.stop_reason = fmt::format(
+            "an unstable burst broke bonds at the container (bond {} at ({:.4g}, {:.4g}) m) in "
+            "the step to t = {:.6g} s",
+            burst_at_container, 0.5 * (pk.x[bd.i] + pk.x[bd.j]), 0.5 * (pk.y[bd.i] + pk.y[bd.j]),
+            t);
       }
       if (!r.stop_reason.empty()) {
         spdlog::info("{}: run ended (time.stop_at_boundary)", r.stop_reason);

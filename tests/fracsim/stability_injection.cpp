@@ -162,3 +162,40 @@ TEST(Injection, UnstableBurstIsKeptInsteadOfCrawling) {
   for (double v : r.wellbores.at(0).pressure) ASSERT_TRUE(std::isfinite(v));
   EXPECT_EQ(r.summary["unstable_bursts"].get<long>(), r.unstable_bursts);
 }
+
+// The same burst in a block 4 m wide, the notch 1.6 m from each side wall: with
+// time.stop_at_boundary a kept burst that breaks bonds at the container ends the run there,
+// wet or not (measured: at t = 0.115 s after 48 breaks; without the key the run goes on to
+// 0.3 s and crushes the rock against the walls, 681 breaks, 733 particles broken loose).
+TEST(Injection, UnstableBurstAtTheContainerEndsTheRun) {
+  auto run = [](bool stop) {
+    const std::string text =
+        kgd_small_with({{"width: 12 m", "width: 4 m"},
+                        {"center: [6 m, 6 m]", "center: [2 m, 6 m]"},
+                        {"at: [6 m, 6 m]", "at: [2 m, 6 m]"},
+                        {"viscosity: 0.1 cP", "viscosity: 1000 cP"},
+                        {"rate: 1.0e-5 m^3/s", "rate: 0.026 m^3/s"},
+                        {"time: {end: 200 s, step: 1 s, max_step: 5 s}",
+                         std::string("time: {end: 0.3 s, step: 0.001 s, max_step: 0.005 s, "
+                                     "max_breaks_per_step: 5, stop_at_boundary: ") +
+                             (stop ? "true}" : "false}")}});
+    Scene s = parse_scene(text, "kgd_small.yaml (burst, 4 m wide)");
+    RunOptions o;
+    o.cache_dir = "-";
+    o.quiet = true;
+    return simulate(s, o);
+  };
+  const RunResult stopped = run(true), on = run(false);
+  EXPECT_GE(stopped.unstable_bursts, 1);
+  EXPECT_NE(stopped.stop_reason.find("unstable burst broke bonds at the container"),
+            std::string::npos)
+      << stopped.stop_reason;
+  EXPECT_LT(stopped.end_time, 0.3);
+  EXPECT_NEAR(on.end_time, 0.3, 1e-9);
+  // Threshold: half the breaks of the run that goes on (measured 48 against 681).
+  EXPECT_LT(2 * stopped.events.size(), on.events.size());
+  for (const RunResult* r : {&stopped, &on}) {
+    EXPECT_LE(r->max_mass_balance_error, 1e-8);
+    for (double v : r->wellbores.at(0).pressure) ASSERT_TRUE(std::isfinite(v));
+  }
+}
