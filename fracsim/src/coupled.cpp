@@ -497,16 +497,28 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
 
   // Particles touching the container (within r_max of its edge).
   std::vector<char> at_container(m.particles(), 0);
+  // Those touching a wall that no well touches: where a burst's breaks end the run.
+  std::vector<char> at_far_wall(m.particles(), 0);
   {
     const Box& bx = scene.packing.box;
     const double gap = scene.packing.r_max;
-    for (int i = 0; i < m.particles(); ++i)
-      at_container[i] = pk.x[i] - pk.r[i] < bx.x0 + gap || pk.x[i] + pk.r[i] > bx.x1() - gap ||
-                        pk.y[i] - pk.r[i] < bx.y0 + gap || pk.y[i] + pk.r[i] > bx.y1() - gap;
+    auto walls = [&](int i) {  // bits: left, right, bottom, top
+      return (pk.x[i] - pk.r[i] < bx.x0 + gap ? 1 : 0) |
+             (pk.x[i] + pk.r[i] > bx.x1() - gap ? 2 : 0) |
+             (pk.y[i] - pk.r[i] < bx.y0 + gap ? 4 : 0) |
+             (pk.y[i] + pk.r[i] > bx.y1() - gap ? 8 : 0);
+    };
+    int well_walls = 0;
+    for (const WellRt& wr : wells)
+      for (int i : wr.particles) well_walls |= walls(i);
+    for (int i = 0; i < m.particles(); ++i) {
+      at_container[i] = walls(i) != 0;
+      at_far_wall[i] = (walls(i) & ~well_walls) != 0;
+    }
     // A well along a wall (the seed's chapter 3 wells lie at the bottom of the domain, the
     // wall their symmetry plane): its own particles are the wellbore, not the container.
     for (const WellRt& wr : wells)
-      for (int i : wr.particles) at_container[i] = 0;
+      for (int i : wr.particles) at_container[i] = at_far_wall[i] = 0;
   }
 
   // A displacement larger than half the domain is no equilibrium of rock: say which
@@ -829,7 +841,7 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
           y0 = std::min(y0, ev.y), y1 = std::max(y1, ev.y);
           shear += ev.mode == 1;
           const Bond& bd = pk.bonds[ev.bond];
-          if (burst_at_container < 0 && (at_container[bd.i] || at_container[bd.j]))
+          if (burst_at_container < 0 && (at_far_wall[bd.i] || at_far_wall[bd.j]))
             burst_at_container = ev.bond;
         }
         if (bs.breaks > 0)
@@ -838,13 +850,16 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
               "{:.4g}..{:.4g}, y {:.4g}..{:.4g} m; {} in the step, {} coupling passes",
               t + dt, round, bs.breaks, shear, x0, x1, y0, y1, r.events.size() - events_start,
               passes);
-        // An unstable burst that breaks bonds at the container ends the step, and with
-        // time.stop_at_boundary the run (below). Whether or not the fluid has followed it
+        // An unstable burst that breaks bonds at a wall ends the step, and with
+        // time.stop_at_boundary the run (below), whether or not the fluid has followed it
         // there: the walls hold the far field by imposed displacements, and the rounds that
-        // followed only crushed the rock against them (measured: the six-cluster scene at
-        // 800 cP, full resolution, t = 75.8 s: rounds of 51 breaks between the last
-        // cluster's fracture and the right wall, x 53-60.8 m of 61, with the pieces broken
-        // loose growing from 36 to 363 over 40 minutes).
+        // followed crushed the rock against them (measured: the six-cluster scene at 800 cP,
+        // full resolution: at t = 80.71 s rounds of 51 breaks in x 56.1-60.7 m, y 25-31 m,
+        // between the last cluster's fracture and the right wall at 61 m; without this rule
+        // the pieces broken loose grew from 36 to 363 in about 20 minutes and the run did not
+        // get past t = 80.72 s). Not a wall that a well touches: that is the wells' symmetry
+        // plane, where fractures start (from result.h5: 22 bursts of 13 test-resolution
+        // chapter 3 runs, seeds 11-15, broke bonds at the bottom wall, none at another).
         if (scene.stop_at_boundary && burst_at_container >= 0) break;
       }
       if (bs.breaks == 0 || round >= 20) break;
