@@ -678,7 +678,7 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
     // also reaches cracks that broken bonds do not join to their perforation.
     std::vector<char> keep_voids(scene.flow_voids_stay_open ? lat->throats() : 0, 0);
     bool rejected = false, burst_step = false;
-    int burst_at_container = -1;  // a bond at the container broken in a kept burst
+    int burst_wall_bond = -1;  // a bond at a wall no well touches, broken in a kept burst
     std::string reject_reason;
     std::vector<double> p_mech = p_start;
     StepStats ss;
@@ -841,8 +841,8 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
           y0 = std::min(y0, ev.y), y1 = std::max(y1, ev.y);
           shear += ev.mode == 1;
           const Bond& bd = pk.bonds[ev.bond];
-          if (burst_at_container < 0 && (at_far_wall[bd.i] || at_far_wall[bd.j]))
-            burst_at_container = ev.bond;
+          if (burst_wall_bond < 0 && (at_far_wall[bd.i] || at_far_wall[bd.j]))
+            burst_wall_bond = ev.bond;
         }
         if (bs.breaks > 0)
           spdlog::info(
@@ -860,7 +860,7 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
         // get past t = 80.72 s). Not a wall that a well touches: that is the wells' symmetry
         // plane, where fractures start (from result.h5: 22 bursts of 13 test-resolution
         // chapter 3 runs, seeds 11-15, broke bonds at the bottom wall, none at another).
-        if (scene.stop_at_boundary && burst_at_container >= 0) break;
+        if (scene.stop_at_boundary && burst_wall_bond >= 0) break;
       }
       if (bs.breaks == 0 || round >= 20) break;
     }
@@ -957,13 +957,12 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
             break;
           }
       }
-      if (r.stop_reason.empty() && burst_at_container >= 0) {
-        const Bond& bd = pk.bonds[burst_at_container];
+      if (r.stop_reason.empty() && burst_wall_bond >= 0) {
+        const Bond& bd = pk.bonds[burst_wall_bond];
         r.stop_reason = fmt::format(
             "an unstable burst broke bonds at the container (bond {} at ({:.4g}, {:.4g}) m) in "
             "the step to t = {:.6g} s",
-            burst_at_container, 0.5 * (pk.x[bd.i] + pk.x[bd.j]), 0.5 * (pk.y[bd.i] + pk.y[bd.j]),
-            t);
+            burst_wall_bond, 0.5 * (pk.x[bd.i] + pk.x[bd.j]), 0.5 * (pk.y[bd.i] + pk.y[bd.j]), t);
       }
       if (!r.stop_reason.empty()) {
         spdlog::info("{}: run ended (time.stop_at_boundary)", r.stop_reason);
