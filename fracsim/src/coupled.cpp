@@ -495,30 +495,19 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
     return q;
   };
 
-  // Particles touching the container (within r_max of its edge).
-  std::vector<char> at_container(m.particles(), 0);
-  // Those touching a wall that no well touches: where a burst's breaks end the run.
-  std::vector<char> at_far_wall(m.particles(), 0);
+  // Particles touching the container (within r_max of its edge), and those touching a wall
+  // no well touches: where a burst's breaks end the run.
+  std::vector<char> at_container(m.particles(), 0), at_far_wall;
   {
     const Box& bx = scene.packing.box;
     const double gap = scene.packing.r_max;
-    auto walls = [&](int i) {  // bits: left, right, bottom, top
-      return (pk.x[i] - pk.r[i] < bx.x0 + gap ? 1 : 0) |
-             (pk.x[i] + pk.r[i] > bx.x1() - gap ? 2 : 0) |
-             (pk.y[i] - pk.r[i] < bx.y0 + gap ? 4 : 0) |
-             (pk.y[i] + pk.r[i] > bx.y1() - gap ? 8 : 0);
-    };
-    int well_walls = 0;
+    std::vector<std::vector<int>> well_discs;
+    for (const WellRt& wr : wells) well_discs.push_back(wr.particles);
+    at_far_wall = far_wall_discs(pk, bx, gap, well_discs);
+    for (int i = 0; i < m.particles(); ++i) at_container[i] = touched_walls(pk, bx, gap, i) != 0;
+    // A well along a wall: its own particles are the wellbore, not the container.
     for (const WellRt& wr : wells)
-      for (int i : wr.particles) well_walls |= walls(i);
-    for (int i = 0; i < m.particles(); ++i) {
-      at_container[i] = walls(i) != 0;
-      at_far_wall[i] = (walls(i) & ~well_walls) != 0;
-    }
-    // A well along a wall (the seed's chapter 3 wells lie at the bottom of the domain, the
-    // wall their symmetry plane): its own particles are the wellbore, not the container.
-    for (const WellRt& wr : wells)
-      for (int i : wr.particles) at_container[i] = at_far_wall[i] = 0;
+      for (int i : wr.particles) at_container[i] = 0;
   }
 
   // A displacement larger than half the domain is no equilibrium of rock: say which

@@ -518,6 +518,24 @@ Packing generate_packing(const PackingParams& p) {
   return out;
 }
 
+int touched_walls(const Packing& pk, const Box& box, double gap, int i) {
+  return (pk.x[i] - pk.r[i] < box.x0 + gap ? 1 : 0) | (pk.x[i] + pk.r[i] > box.x1() - gap ? 2 : 0) |
+         (pk.y[i] - pk.r[i] < box.y0 + gap ? 4 : 0) | (pk.y[i] + pk.r[i] > box.y1() - gap ? 8 : 0);
+}
+
+std::vector<char> far_wall_discs(const Packing& pk, const Box& box, double gap,
+                                 const std::vector<std::vector<int>>& wells) {
+  int well_walls = 0;
+  for (const auto& w : wells)
+    for (int i : w) well_walls |= touched_walls(pk, box, gap, i);
+  std::vector<char> far(pk.size(), 0);
+  for (std::size_t i = 0; i < pk.size(); ++i)
+    far[i] = (touched_walls(pk, box, gap, static_cast<int>(i)) & ~well_walls) != 0;
+  for (const auto& w : wells)
+    for (int i : w) far[i] = 0;
+  return far;
+}
+
 std::string packing_cache_key(const PackingParams& p) {
   return common::sha256_hex(render_params(p));
 }

@@ -348,3 +348,42 @@ TEST(Packing, InvalidParametersThrow) {
   p.box.width = 1.0;
   EXPECT_NO_THROW(fracsim::generate_packing(p));
 }
+
+// The container as a burst's breaks see it (fracsim::far_wall_discs): a well along the
+// bottom wall makes the bottom wall the wellbore's side, so bottom-row discs outside the
+// well do not count, the other three walls do, and the well's own discs never do. Without
+// a well every wall counts.
+TEST(Packing, WallsAWellTouchesAreNotTheContainer) {
+  PackingParams p = small_params();
+  const Packing pk = fracsim::generate_packing(p);
+  const double gap = p.r_max;
+  std::vector<int> well;  // the bottom row between x = 5 and 11 m
+  for (std::size_t i = 0; i < pk.size(); ++i)
+    if ((fracsim::touched_walls(pk, p.box, gap, static_cast<int>(i)) & 4) && pk.x[i] > 5 &&
+        pk.x[i] < 11)
+      well.push_back(static_cast<int>(i));
+  ASSERT_GE(well.size(), 3u);
+  const std::vector<char> with = fracsim::far_wall_discs(pk, p.box, gap, {well});
+  const std::vector<char> without = fracsim::far_wall_discs(pk, p.box, gap, {});
+  int bottom_only = 0, other_walls = 0, interior = 0;
+  for (std::size_t i = 0; i < pk.size(); ++i) {
+    const int w = fracsim::touched_walls(pk, p.box, gap, static_cast<int>(i));
+    const bool in_well = std::find(well.begin(), well.end(), static_cast<int>(i)) != well.end();
+    EXPECT_EQ(without[i], w != 0) << i;
+    if (in_well) {
+      EXPECT_EQ(with[i], 0) << i;
+    } else if (w == 4) {
+      ++bottom_only;
+      EXPECT_EQ(with[i], 0) << "bottom-wall disc " << i << " at x " << pk.x[i];
+    } else if (w != 0) {
+      ++other_walls;
+      EXPECT_EQ(with[i], 1) << "disc " << i << " walls " << w;
+    } else {
+      ++interior;
+      EXPECT_EQ(with[i], 0) << i;
+    }
+  }
+  EXPECT_GT(bottom_only, 0);  // bottom-row discs outside the well exist and were tested
+  EXPECT_GT(other_walls, 10);
+  EXPECT_GT(interior, 10);
+}

@@ -68,6 +68,18 @@ Packing generate_packing(const PackingParams& p);
 // Cache key: sha256 of every parameter that affects the packing, in a fixed text form.
 std::string packing_cache_key(const PackingParams& p);
 
+// The walls of `box` a disc touches (its edge within `gap` of a wall), as bits: 1 left,
+// 2 right, 4 bottom, 8 top.
+int touched_walls(const Packing& pk, const Box& box, double gap, int i);
+
+// Per disc, 1 where it touches a wall of `box` (within `gap`) that none of the `wells`'
+// discs touches, and is no well disc itself: the container as a burst's breaks see it. A
+// well along a wall (the seed's chapter 3 wells lie at the bottom of the domain, the wall
+// their symmetry plane) makes that whole wall part of the wellbore's side, not the
+// container.
+std::vector<char> far_wall_discs(const Packing& pk, const Box& box, double gap,
+                                 const std::vector<std::vector<int>>& wells);
+
 // generate_packing() with a file cache in `cache_dir` (HDF5 file named by the key); pass
 // "" to disable. `*from_cache` tells whether the cache was used.
 Packing load_or_generate_packing(const PackingParams& p, const std::string& cache_dir,
