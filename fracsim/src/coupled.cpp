@@ -632,6 +632,30 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
   }
 
   const Eigen::VectorXd f_mech = m.f_ext;  // crack pressures, if any (held constant)
+  if (std::any_of(fs.pressure().begin(), fs.pressure().end(), [](double v) { return v != 0; })) {
+    // A crack filled before pumping pushes on its faces from the start: the state the first
+    // step starts from is the equilibrium under that fluid, as every later step starts from
+    // the equilibrium under its start pressures (otherwise the first step's coupling finds
+    // its start already a fixed point, and the closing flow solve then sees the faces move:
+    // measured, 4.89 MPa after 0.1 s in a notch filled at 5 MPa in a block confined at 5 MPa).
+    auto sc = timer.scope("mechanics");
+    const std::vector<double> ff = lat->fluid_forces(fs.pressure());
+    const std::vector<char>& loose = loose_particles();
+    for (int i = 0; i < m.particles(); ++i) {
+      if (loose[i]) continue;
+      m.f_ext[3 * i] += ff[2 * i] / scene.thickness;
+      m.f_ext[3 * i + 1] += ff[2 * i + 1] / scene.thickness;
+    }
+    const SolveStats st = solver.solve(m, u);
+    if (!st.converged)
+      throw common::RunError(fmt::format(
+          "the equilibrium under the fluid of the filled cracks did not converge (relative "
+          "residual {:.3g})",
+          st.residual));
+    m.f_ext = f_mech;
+    update_apertures(m, u, *lat, throat_bond, wet_pores);
+    fs.set_pressure(fs.pressure());  // the fracture volumes of that state as the reference
+  }
   double t = 0, dt = std::min(scene.time_step, scene.end_time);
   const double min_dt = scene.time_step * 1e-6;
   long step = 0;
@@ -683,6 +707,27 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
         m.f_ext[3 * i + 1] += ff[2 * i + 1] / scene.thickness;
       }
     };
+    // One flow solve of the step from its start (pressures, bond states and fracture
+    // volumes as the step began, so a bond broken in this step brings its whole opening as
+    // new volume to fill) to the apertures of the current displacements.
+    auto flow_pass = [&](std::vector<char>* keep) {
+      auto sc = timer.scope("flow");
+      std::swap(m.state, state_start);
+      update_apertures(m, u_start, *lat, throat_bond, wet_pores);
+      fs.set_pressure(p_start);
+      for (WellRt& wr : wells)
+        for (ClusterRt& c : wr.clusters) c.vfrac_ref = cluster_fracture_volume(c);
+      std::swap(m.state, state_start);
+      update_apertures(m, u, *lat, throat_bond, wet_pores, keep);
+      ss = fs.step(dt);
+      r.flow_factorizations += ss.refactored;
+      r.flow_rank1_columns += ss.rank1_updates;
+      r.flow_refinements += ss.refinements;
+      r.flow_stale_fallbacks += ss.stale_fallback;
+      r.flow_extra_refinements += ss.extra_refinement;
+      for (WellRt& wr : wells)
+        for (ClusterRt& c : wr.clusters) c.taken = cluster_inflow(wr, c, p_start, dt);
+    };
     for (int round = 0;; ++round) {
       double change = 0;
       bool stalled = false;
@@ -693,27 +738,7 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
       accel.reset();
       for (int it = 0; it < scene.coupling_max_iterations; ++it) {
         ++passes;
-        {
-          auto sc = timer.scope("flow");
-          // Reference: start-of-step pressures, bond states and fracture volumes, so a
-          // bond broken in this step brings its whole opening as new volume to fill.
-          std::swap(m.state, state_start);
-          update_apertures(m, u_start, *lat, throat_bond, wet_pores);
-          fs.set_pressure(p_start);
-          for (WellRt& wr : wells)
-            for (ClusterRt& c : wr.clusters) c.vfrac_ref = cluster_fracture_volume(c);
-          std::swap(m.state, state_start);
-          update_apertures(m, u, *lat, throat_bond, wet_pores,
-                           keep_voids.empty() ? nullptr : &keep_voids);
-          ss = fs.step(dt);
-          r.flow_factorizations += ss.refactored;
-          r.flow_rank1_columns += ss.rank1_updates;
-          r.flow_refinements += ss.refinements;
-          r.flow_stale_fallbacks += ss.stale_fallback;
-          r.flow_extra_refinements += ss.extra_refinement;
-          for (WellRt& wr : wells)
-            for (ClusterRt& c : wr.clusters) c.taken = cluster_inflow(wr, c, p_start, dt);
-        }
+        flow_pass(keep_voids.empty() ? nullptr : &keep_voids);
         const std::vector<double>& p_new = fs.pressure();
         double num = 0, den = 0;
         for (std::size_t k = 0; k < p_new.size(); ++k) {
@@ -853,6 +878,17 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
       }
       if (bs.breaks == 0 || round >= 20) break;
     }
+    if (!rejected) {
+      // The closing flow solve: the mechanics solve after the last flow solve, and any
+      // breaks of the last round, moved the discs, so the fracture volume of the accepted
+      // displacements was not the one that solve balanced (measured on kgd.yaml, seed 3,
+      // before: 1e-5 to 2e-4 of the step's injected volume in converged steps, 4.2% in an
+      // unconverged one, 1.3e-4 of all that was pumped over the run, none of it seen by the
+      // flow solve's own balance). Solved again with the apertures of the accepted state, as
+      // the end of the step computes them, the step conserves the fluid of that state; its
+      // pressure then differs from the one the mechanics saw by the coupling's change.
+      flow_pass(nullptr);
+    }
     if (rejected) {
       m.state = state_start;
       m.break_time = break_time_start;
@@ -879,8 +915,13 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
                    dt);
       continue;
     }
+    const double vf_solved = lat->total_fracture_volume();
     wet = update_apertures(m, u, *lat, throat_bond, wet_pores);
-    const double err = ss.balance.relative_error();
+    // The balance of the accepted state: the fracture volume its displacements hold, which
+    // the closing solve balanced (a difference here is fluid made or lost between steps).
+    MassBalance state_balance = ss.balance;
+    state_balance.fracture += lat->total_fracture_volume() - vf_solved;
+    const double err = state_balance.relative_error();
     r.max_mass_balance_error = std::max(r.max_mass_balance_error, err);
     if (!std::isfinite(err) || err > 1e-8)
       throw common::RunError(fmt::format(

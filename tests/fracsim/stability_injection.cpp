@@ -165,12 +165,16 @@ TEST(Injection, UnstableBurstIsKeptInsteadOfCrawling) {
 
 // The same burst in a block 4 m wide, the notch 1.6 m from each side wall: with
 // time.stop_at_boundary a kept burst that breaks bonds at the container ends the run there,
-// wet or not (measured: at t = 0.115 s after 48 breaks; without the key the run goes on to
-// 0.3 s and crushes the rock against the walls, 681 breaks, 733 particles broken loose).
+// wet or not. Packing seed 6: there the burst's breaks reach the wall ahead of the fluid
+// (measured after the closing flow solve, 2026-12-18: the run stops at t = 0.154 s after 72
+// breaks; without the key it goes on to 0.3 s and crushes the rock against the walls, 992
+// breaks, 801 particles broken loose). With seeds 3, 4, 5 and 7 the fluid follows the
+// same burst to the wall and the run stops by the wet-fracture rule instead.
 TEST(Injection, UnstableBurstAtTheContainerEndsTheRun) {
   auto run = [](bool stop) {
     const std::string text =
-        kgd_small_with({{"width: 12 m", "width: 4 m"},
+        kgd_small_with({{"seed: 3", "seed: 6"},
+                        {"width: 12 m", "width: 4 m"},
                         {"center: [6 m, 6 m]", "center: [2 m, 6 m]"},
                         {"at: [6 m, 6 m]", "at: [2 m, 6 m]"},
                         {"viscosity: 0.1 cP", "viscosity: 1000 cP"},
@@ -192,7 +196,7 @@ TEST(Injection, UnstableBurstAtTheContainerEndsTheRun) {
       << stopped.stop_reason;
   EXPECT_LT(stopped.end_time, 0.3);
   EXPECT_NEAR(on.end_time, 0.3, 1e-9);
-  // Threshold: half the breaks of the run that goes on (measured 48 against 681).
+  // Threshold: half the breaks of the run that goes on (measured 72 against 992).
   EXPECT_LT(2 * stopped.events.size(), on.events.size());
   for (const RunResult* r : {&stopped, &on}) {
     EXPECT_LE(r->max_mass_balance_error, 1e-8);
