@@ -632,6 +632,32 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
   }
 
   const Eigen::VectorXd f_mech = m.f_ext;  // crack pressures, if any (held constant)
+  if (r.in_situ_overstressed_bonds > 0) {
+    // The rock settles under its in-situ stress before pumping: the bonds that stress takes
+    // past the criterion break at t = 0, with the cascade they start, and the pumping
+    // starts from that equilibrium. (Measured, full-resolution chapter 3 scenes, packing
+    // seed 11: at S_hmin/S_Hmax = 43.2/48 MPa one bond at the right wall, failure index
+    // 1.16, started a cascade of 69 breaks there in the first step, which the burst rule
+    // took for a fracture at the container and ended the run at t = 0.008 s, no fluid yet.)
+    auto sc = timer.scope("breaking");
+    const std::size_t before = r.events.size();
+    const BreakStats bs = equilibrate_and_break(m, solver, u, 0.0, scene.breaking, r.events);
+    if (!bs.last.converged)
+      throw common::RunError(fmt::format(
+          "settling under the in-situ stress: mechanics did not converge (relative residual "
+          "{:.3g})",
+          bs.last.residual));
+    r.in_situ_breaks = static_cast<long>(r.events.size() - before);
+    double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
+    for (std::size_t e = before; e < r.events.size(); ++e) {
+      x0 = std::min(x0, r.events[e].x), x1 = std::max(x1, r.events[e].x);
+      y0 = std::min(y0, r.events[e].y), y1 = std::max(y1, r.events[e].y);
+    }
+    spdlog::warn(
+        "in-situ stress: the rock settled with {} break(s) at t = 0 (x {:.4g}..{:.4g}, y "
+        "{:.4g}..{:.4g} m) before pumping",
+        r.in_situ_breaks, x0, x1, y0, y1);
+  }
   if (std::any_of(fs.pressure().begin(), fs.pressure().end(), [](double v) { return v != 0; })) {
     // A crack filled before pumping pushes on its faces from the start: the state the first
     // step starts from is the equilibrium under that fluid, as every later step starts from

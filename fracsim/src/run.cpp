@@ -345,6 +345,25 @@ RunResult simulate(const Scene& scene, const RunOptions& opt) {
       m.failure_reference = u;
       r.effects.push_back("failure_strain_induced");
     }
+    // Bonds the in-situ stress alone takes past the failure criterion: the rock cannot carry
+    // that stress there; they break as the rock settles, before pumping (run_coupled).
+    const std::vector<double> tau = failure_indices(m, u);
+    long over = 0;
+    int worst = 0;
+    for (int b = 0; b < static_cast<int>(tau.size()); ++b) {
+      over += tau[b] > 1.0;
+      if (tau[b] > tau[worst]) worst = b;
+    }
+    r.in_situ_overstressed_bonds = over;
+    if (over > 0) {
+      const Bond& bd = r.packing.bonds[worst];
+      spdlog::warn(
+          "in-situ stress: {} bond(s) past the failure criterion before pumping, the worst "
+          "(failure index {:.3g}) at ({:.4g}, {:.4g}) m: they break as the rock settles, before "
+          "pumping",
+          over, tau[worst], 0.5 * (r.packing.x[bd.i] + r.packing.x[bd.j]),
+          0.5 * (r.packing.y[bd.i] + r.packing.y[bd.j]));
+    }
   }
   for (const Crack& c : scene.cracks) {
     CrackResult cr;
@@ -452,8 +471,11 @@ RunResult simulate(const Scene& scene, const RunOptions& opt) {
                   {"beam_shear_ratio", r.calibration.params.shear_ratio}};
   j["solver"] = solver->name();
   j["final_relative_residual"] = r.final_residual;
-  if (std::find(r.effects.begin(), r.effects.end(), "in_situ_stress") != r.effects.end())
+  if (std::find(r.effects.begin(), r.effects.end(), "in_situ_stress") != r.effects.end()) {
     j["in_situ_stress_Pa"] = {{"s_hmin", r.in_situ_stress[0]}, {"s_hmax", r.in_situ_stress[1]}};
+    j["in_situ_overstressed_bonds"] = r.in_situ_overstressed_bonds;
+    j["in_situ_breaks"] = r.in_situ_breaks;
+  }
   j["wellbores"] = nlohmann::json::array();
   for (const WellboreSeries& w : r.wellbores) {
     const double peak =

@@ -74,6 +74,9 @@ struct RunResult {
   long coupling_unconverged = 0;  // rounds left above flow.coupling.tolerance (cap or stall)
   long unstable_bursts = 0;  // steps kept although too many bonds broke (time.max_breaks_per_step)
   long loose_particles = 0;  // broken loose (no intact path to a held piece) at the end
+  // Bonds past the failure criterion under the in-situ stress alone, and those broken at
+  // t = 0 as the rock settled under it (before pumping).
+  long in_situ_overstressed_bonds = 0, in_situ_breaks = 0;
   long relaxation_fallbacks = 0;    // mechanics solves the relaxation solver had to finish
   long mechanics_solves = 0;        // equilibrium solves in the coupled run
   long mechanics_passes = 0;        // their factor solves (active-set passes and refinements)
