@@ -758,6 +758,10 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
       double change = 0;
       bool stalled = false;
       std::vector<double> history;  // the pressure change of each iteration of this round
+      // The iterate whose flow answer came closest to it: where an unconverged round ends.
+      double best_change = std::numeric_limits<double>::infinity();
+      std::vector<double> p_best;
+      Eigen::VectorXd u_best;
       // Each round (after breaks) is a new fixed point: the history of the last one misleads
       // (measured, benchmarks section 4: keeping it left 9 steps unconverged where none
       // were, and a run lost its equilibrium when kept across steps).
@@ -772,6 +776,11 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
           den += p_new[k] * p_new[k];
         }
         change = den > 0 ? std::sqrt(num / den) : std::sqrt(num);
+        if (change < best_change) {  // (p_mech, u) are an equilibrium pair here
+          best_change = change;
+          p_best = p_mech;
+          u_best = u;
+        }
         // Fixed point p_mech = F(p_mech): the next pressure for the mechanics from the
         // flow's answer and the step's history (flow.coupling.acceleration).
         accel.next(p_mech, p_new);
@@ -811,10 +820,19 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
       }
       if (change >= scene.coupling_tolerance) {
         ++unconverged;
+        // An unconverged round ends at its best iterate, not its last: the closing flow solve
+        // then answers the displacements whose volume the fluid came closest to filling
+        // (measured, kgd.yaml seed 4 at t = 363 s: from the last iterate, the accepted
+        // pressure went to -10 MPa and the block broke up, 1 266 breaks and 600 pieces loose
+        // by t = 368.6 s).
+        if (best_change < change) {
+          p_mech = p_best;
+          u = u_best;
+        }
         const auto best = std::min_element(history.begin(), history.end());
         spdlog::warn(
             "t = {:.4g} s: flow-mechanics coupling left a pressure change of {:.2g} after {} "
-            "iterations ({}; smallest {:.2g} at iteration {})",
+            "iterations ({}; ended at its best iterate, {:.2g} at iteration {})",
             t + dt, change, history.size(),
             stalled ? "stalled: no halving over the last 8" : "flow.coupling.max_iterations",
             history.empty() ? change : *best, best - history.begin() + 1);
