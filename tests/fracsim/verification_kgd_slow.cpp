@@ -6,7 +6,11 @@
 // lattice's own pressurised-crack test (as verification_kgd.cpp). Slow: the coupled run
 // takes 4-15 minutes on the shared 2-core machine (241 s and 857 s measured, 14 837 particles).
 //
-// MEASURED: THIS ASSERTION FAILS (seed 3; left as is, not loosened). 2026-12-14, with the
+// MEASURED: THIS ASSERTION FAILS (seed 3; left as is, not loosened). 2026-12-18, seventh
+// session (closing flow solve, best-iterate ending, 758f073): 41 breaks in 123 steps, 89
+// compared, worst half-length 25.4%, worst pressure 60.4%, 48 s. Over five packings
+// (cases/verification/kgd_seeds.py) the mean curve is 14% short and 25% high: the growing
+// crack's resistance is above the notch's K_Ic (docs/verification.md). 2026-12-14, with the
 // apertures normal to the local crack: a 1-25% short (mean -12.6%), p -17% to +61% (mean
 // +19.6%), 332 s. Before that change, with K_Ic = 10.82
 // MPa m^0.5 from the notch test, over the 66 steps with 2 a0 <= a <= W/8 the half-length
