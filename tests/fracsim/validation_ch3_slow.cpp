@@ -47,6 +47,10 @@
 // (11-13) the medians were 2.8 / 8.9, 2.7 / 8.4, 4.9 / 6.7 and only the 80 ft margin failed.
 // Remeasured 2026-12-18, fifth session, after fractures follow wet voids (c58eeb0, same
 // command): all 30 values as above, to the 0.1 deg printed.
+// Remeasured 2026-12-18, seventh session, after the closing flow solve and the best-iterate
+// ending (758f073's code, same command): medians 0.5 / 0.9 at 40 ft 4.7 / 17.8, 60 ft 5.0 /
+// 8.0, 80 ft 1.9 / 6.0: the margin FAILS AT 60 AND 80 FT (3.0, 4.1 deg), the spacing trend
+// holds (table in cases/ch3/README.md).
 // Single-seed history (seed 11): passed at 40 and 60 ft and failed at 80 ft on 2026-12-17;
 // failed at every spacing after the loose-piece tether and burst rule (2026-12-18).
 #include <gtest/gtest.h>
