@@ -632,6 +632,18 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
   }
 
   const Eigen::VectorXd f_mech = m.f_ext;  // crack pressures, if any (held constant)
+  // The external load: the crack pressures plus the fluid forces of pore pressures `pr` on
+  // every particle still held to the rock.
+  auto apply_fluid_forces = [&](const std::vector<double>& pr) {
+    const std::vector<double> ff = lat->fluid_forces(pr);
+    m.f_ext = f_mech;
+    const std::vector<char>& loose = loose_particles();
+    for (int i = 0; i < m.particles(); ++i) {
+      if (loose[i]) continue;
+      m.f_ext[3 * i] += ff[2 * i] / scene.thickness;
+      m.f_ext[3 * i + 1] += ff[2 * i + 1] / scene.thickness;
+    }
+  };
   if (r.in_situ_overstressed_bonds > 0) {
     // The rock settles under its in-situ stress before pumping: the bonds that stress takes
     // past the criterion break at t = 0, with the cascade they start, and the pumping
@@ -648,6 +660,7 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
           "{:.3g})",
           bs.last.residual));
     r.in_situ_breaks = static_cast<long>(r.events.size() - before);
+    if (r.in_situ_breaks > 0) r.effects.push_back("in_situ_settling");
     double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
     for (std::size_t e = before; e < r.events.size(); ++e) {
       x0 = std::min(x0, r.events[e].x), x1 = std::max(x1, r.events[e].x);
@@ -665,13 +678,7 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
     // its start already a fixed point, and the closing flow solve then sees the faces move:
     // measured, 4.89 MPa after 0.1 s in a notch filled at 5 MPa in a block confined at 5 MPa).
     auto sc = timer.scope("mechanics");
-    const std::vector<double> ff = lat->fluid_forces(fs.pressure());
-    const std::vector<char>& loose = loose_particles();
-    for (int i = 0; i < m.particles(); ++i) {
-      if (loose[i]) continue;
-      m.f_ext[3 * i] += ff[2 * i] / scene.thickness;
-      m.f_ext[3 * i + 1] += ff[2 * i + 1] / scene.thickness;
-    }
+    apply_fluid_forces(fs.pressure());
     const SolveStats st = solver.solve(m, u);
     if (!st.converged)
       throw common::RunError(fmt::format(
@@ -723,16 +730,6 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
     StepStats ss;
     BreakStats bs;
     int passes = 0, unconverged = 0;
-    auto apply_fluid_forces = [&](const std::vector<double>& pr) {
-      const std::vector<double> ff = lat->fluid_forces(pr);
-      m.f_ext = f_mech;
-      const std::vector<char>& loose = loose_particles();
-      for (int i = 0; i < m.particles(); ++i) {
-        if (loose[i]) continue;
-        m.f_ext[3 * i] += ff[2 * i] / scene.thickness;
-        m.f_ext[3 * i + 1] += ff[2 * i + 1] / scene.thickness;
-      }
-    };
     // One flow solve of the step from its start (pressures, bond states and fracture
     // volumes as the step began, so a bond broken in this step brings its whole opening as
     // new volume to fill) to the apertures of the current displacements.

@@ -323,3 +323,34 @@ TEST(Wells, WellAlongTheBottomWallFracturesUpward) {
   bad.replace(bad.find("perforation_length: 0.8 m"), 25, "perforation_length: 9 m");
   EXPECT_THROW(parse_scene(bad, "bad.yaml"), common::InputError);
 }
+
+// A rock that cannot carry its in-situ stress everywhere (S_Hmax = 40 MPa against S_hmin =
+// 5 MPa, bonds of critical strain 3e-4 in a 40 GPa rock): the bonds that stress alone takes
+// past the criterion break as the rock settles at t = 0, before pumping, and the run then
+// pumps from that equilibrium to its end, sound and conserving (measured: 4 bonds past the
+// criterion, worst failure index 1.39, 4 settling breaks, balance 7.8e-14). At 8 MPa, as
+// the other tests here, nothing settles and the effect is absent.
+TEST(Wells, RockSettlesUnderItsInSituStressBeforePumping) {
+  std::string scene = small_well_scene("0.12 m", "0.8 m") +
+                      "time: {end: 5 s, step: 0.1 s, max_step: 1 s, stop_at_boundary: true}\n";
+  const RunResult calm = run_text(scene, "calm.yaml");
+  expect_sound(calm, "in-situ 5 x 8 MPa");
+  EXPECT_EQ(calm.in_situ_breaks, 0);
+  EXPECT_EQ(calm.summary.at("in_situ_breaks").get<long>(), 0);
+  auto has = [](const RunResult& r, const char* e) {
+    return std::find(r.effects.begin(), r.effects.end(), e) != r.effects.end();
+  };
+  EXPECT_FALSE(has(calm, "in_situ_settling"));
+  scene.replace(scene.find("s_hmax: 8 MPa"), 13, "s_hmax: 40 MPa");
+  const RunResult r = run_text(scene, "settle.yaml");
+  expect_sound(r, "in-situ 5 x 40 MPa");
+  EXPECT_GT(r.in_situ_overstressed_bonds, 0);
+  EXPECT_GE(r.in_situ_breaks, r.in_situ_overstressed_bonds);
+  EXPECT_TRUE(has(r, "in_situ_settling"));
+  EXPECT_EQ(r.summary.at("in_situ_breaks").get<long>(), r.in_situ_breaks);
+  EXPECT_EQ(r.summary.at("in_situ_overstressed_bonds").get<long>(), r.in_situ_overstressed_bonds);
+  long at_zero = 0;
+  for (const Event& e : r.events) at_zero += e.time == 0.0;
+  EXPECT_EQ(at_zero, r.in_situ_breaks);  // the catalogue holds them at t = 0
+  EXPECT_DOUBLE_EQ(r.end_time, 5.0) << r.stop_reason;
+}
