@@ -194,12 +194,6 @@ struct WellRt {
   std::size_t series = 0;  // index into RunResult::wellbores
 };
 
-double distance_to_segment(double px, double py, double x0, double y0, double x1, double y1) {
-  const double dx = x1 - x0, dy = y1 - y0, l2 = dx * dx + dy * dy;
-  const double t = l2 > 0 ? std::clamp(((px - x0) * dx + (py - y0) * dy) / l2, 0.0, 1.0) : 0.0;
-  return std::hypot(px - (x0 + t * dx), py - (y0 + t * dy));
-}
-
 // Stage of well w pumping at time t (-1: none).
 int active_stage(const Scene::Well& w, double t) {
   for (std::size_t k = 0; k < w.stages.size(); ++k)
@@ -289,11 +283,8 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
     WellRt wr;
     wr.w = &w;
     std::vector<char> is_well(pk.size(), 0);
-    for (std::size_t i = 0; i < pk.size(); ++i)
-      if (distance_to_segment(pk.x[i], pk.y[i], w.x0, w.y0, w.x1, w.y1) <= w.radius) {
-        wr.particles.push_back(static_cast<int>(i));
-        is_well[i] = 1;
-      }
+    wr.particles = discs_near_segment(pk, w.x0, w.y0, w.x1, w.y1, w.radius);
+    for (int i : wr.particles) is_well[i] = 1;
     if (wr.particles.empty())
       throw common::InputError({scene.file, 0}, "wells",
                                fmt::format("well '{}': no particle lies within its radius "
@@ -495,16 +486,21 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
     return q;
   };
 
-  // Particles touching the container (within r_max of its edge), and those touching a wall
-  // no well touches: where a burst's breaks end the run.
+  // Particles touching the container (within r_max of its edge, or of the intact margin),
+  // and those touching a wall no well touches: where a burst's breaks end the run.
   std::vector<char> at_container(m.particles(), 0), at_far_wall;
   {
     const Box& bx = scene.packing.box;
     const double gap = scene.packing.r_max;
     std::vector<std::vector<int>> well_discs;
     for (const WellRt& wr : wells) well_discs.push_back(wr.particles);
-    at_far_wall = far_wall_discs(pk, bx, gap, well_discs);
-    for (int i = 0; i < m.particles(); ++i) at_container[i] = touched_walls(pk, bx, gap, i) != 0;
+    // With domain.intact_margin the container at the walls no well lies on starts where the
+    // margin's unbreakable bonds do: a disc within one diameter of the margin (a broken
+    // bond can come no nearer the wall).
+    const double far_gap = scene.intact_margin > 0 ? scene.intact_margin + 2 * gap : gap;
+    at_far_wall = far_wall_discs(pk, bx, far_gap, well_discs, gap);
+    for (int i = 0; i < m.particles(); ++i)
+      at_container[i] = touched_walls(pk, bx, gap, i) != 0 || at_far_wall[i];
     // A well along a wall: its own particles are the wellbore, not the container.
     for (const WellRt& wr : wells)
       for (int i : wr.particles) at_container[i] = 0;

@@ -524,16 +524,30 @@ int touched_walls(const Packing& pk, const Box& box, double gap, int i) {
 }
 
 std::vector<char> far_wall_discs(const Packing& pk, const Box& box, double gap,
-                                 const std::vector<std::vector<int>>& wells) {
+                                 const std::vector<std::vector<int>>& wells, double well_gap) {
+  if (well_gap < 0) well_gap = gap;
   int well_walls = 0;
   for (const auto& w : wells)
-    for (int i : w) well_walls |= touched_walls(pk, box, gap, i);
+    for (int i : w) well_walls |= touched_walls(pk, box, well_gap, i);
   std::vector<char> far(pk.size(), 0);
   for (std::size_t i = 0; i < pk.size(); ++i)
     far[i] = (touched_walls(pk, box, gap, static_cast<int>(i)) & ~well_walls) != 0;
   for (const auto& w : wells)
     for (int i : w) far[i] = 0;
   return far;
+}
+
+std::vector<int> discs_near_segment(const Packing& pk, double x0, double y0, double x1, double y1,
+                                    double radius) {
+  const double dx = x1 - x0, dy = y1 - y0, len2 = dx * dx + dy * dy;
+  std::vector<int> out;
+  for (std::size_t i = 0; i < pk.size(); ++i) {
+    const double s =
+        len2 > 0 ? std::clamp(((pk.x[i] - x0) * dx + (pk.y[i] - y0) * dy) / len2, 0.0, 1.0) : 0.0;
+    if (std::hypot(pk.x[i] - (x0 + s * dx), pk.y[i] - (y0 + s * dy)) <= radius)
+      out.push_back(static_cast<int>(i));
+  }
+  return out;
 }
 
 std::string packing_cache_key(const PackingParams& p) {

@@ -334,6 +334,25 @@ RunResult simulate(const Scene& scene, const RunOptions& opt) {
       m.params().anchor_factor);
   Eigen::VectorXd u = Eigen::VectorXd::Zero(m.dofs());
 
+  if (scene.intact_margin > 0) {
+    // The walls stand for the intact far field: the bonds of the particles within the
+    // margin do not break, except at a wall a well lies on (the wells' symmetry plane, where
+    // fractures start). Before the in-situ stress, so that settling leaves the margin whole.
+    std::vector<std::vector<int>> well_discs;
+    for (const Scene::Well& w : scene.wells)
+      well_discs.push_back(discs_near_segment(r.packing, w.x0, w.y0, w.x1, w.y1, w.radius));
+    const std::vector<char> margin = far_wall_discs(
+        r.packing, scene.packing.box, scene.intact_margin, well_discs, scene.packing.r_max);
+    for (Bond& bd : r.packing.bonds)
+      if (margin[bd.i] || margin[bd.j]) {
+        bd.eps_c = bd.phi_c = 1e30;
+        ++r.intact_margin_bonds;
+      }
+    r.effects.push_back("intact_margin");
+    spdlog::info("intact margin {:.4g} m at the walls: {} of {} bonds cannot break",
+                 scene.intact_margin, r.intact_margin_bonds, r.packing.bonds.size());
+  }
+
   if (scene.s_hmin > 0 || scene.s_hmax > 0) {
     auto sc = timer.scope("in_situ_stress");
     r.effects.push_back("in_situ_stress");
@@ -476,6 +495,7 @@ RunResult simulate(const Scene& scene, const RunOptions& opt) {
     j["in_situ_overstressed_bonds"] = r.in_situ_overstressed_bonds;
     j["in_situ_breaks"] = r.in_situ_breaks;
   }
+  j["intact_margin_bonds"] = r.intact_margin_bonds;
   j["wellbores"] = nlohmann::json::array();
   for (const WellboreSeries& w : r.wellbores) {
     const double peak =

@@ -33,6 +33,14 @@ const common::Schema& scene_schema() {
              "walls: four frictionless walls (in-situ stress by their displacement); "
              "sneddon_far_field: edge particles held at the exact infinite-medium "
              "displacement of the single pressurised crack (verification).");
+    auto& im = s.quantity(
+        "domain.intact_margin", kLength, "0 m",
+        "Bonds of particles within this distance of a wall (their edge) do not break, except "
+        "at a wall a well lies on: the walls stand for the intact far field. A fracture stops "
+        "growing at the margin, as the seed's fractures cease to grow near its boundary; with "
+        "time.stop_at_boundary the run ends when a wet fracture comes within one particle "
+        "diameter of it. 0: every bond can break.");
+    im.min = 0;
     auto& t = s.quantity("domain.thickness", kLength, "1 m",
                          "Out-of-plane thickness (fracture height in plan view).");
     t.min = 0;
@@ -309,6 +317,13 @@ Scene from_config(const common::Config& c) {
   s.packing.box =
       Box{origin[0], origin[1], c.quantity("domain.width"), c.quantity("domain.height")};
   s.thickness = c.quantity("domain.thickness");
+  s.intact_margin = c.quantity("domain.intact_margin");
+  if (s.intact_margin > 0.25 * std::min(s.packing.box.width, s.packing.box.height))
+    throw c.error("domain.intact_margin",
+                  fmt::format("intact margin {:.4g} m leaves too little breakable rock in a "
+                              "{:.4g} m x {:.4g} m domain; expected at most a quarter of the "
+                              "smaller side",
+                              s.intact_margin, s.packing.box.width, s.packing.box.height));
   s.packing.r_min = c.quantity("particles.r_min");
   s.packing.r_max = c.quantity("particles.r_max");
   if (s.packing.r_min > s.packing.r_max)
@@ -371,6 +386,10 @@ Scene from_config(const common::Config& c) {
     s.cracks.push_back(cr);
   }
   s.boundary = c.string("domain.boundary");
+  if (s.boundary == "sneddon_far_field" && s.intact_margin > 0)
+    throw c.error("domain.intact_margin",
+                  "an intact margin needs walls; expected domain.boundary: walls (the "
+                  "sneddon_far_field edge is held at the exact solution) or no margin");
   if (s.boundary == "sneddon_far_field") {
     if (s.cracks.size() != 1)
       throw c.error("domain.boundary",

@@ -203,3 +203,44 @@ TEST(Injection, UnstableBurstAtTheContainerEndsTheRun) {
     for (double v : r->wellbores.at(0).pressure) ASSERT_TRUE(std::isfinite(v));
   }
 }
+
+// domain.intact_margin: the walls stand for the intact far field, so the burst above, run
+// on with a 0.5 m margin (2.5 mean diameters), breaks no bond of a particle whose edge lies
+// within 0.5 m of a wall (checked here from the geometry, not from the bonds' strengths),
+// and still ends without NaN and with the fluid balance held.
+TEST(Injection, IntactMarginKeepsTheWallsWhole) {
+  const std::string text = kgd_small_with({{"seed: 3", "seed: 6"},
+                                           {"width: 12 m", "width: 4 m, intact_margin: 0.5 m"},
+                                           {"center: [6 m, 6 m]", "center: [2 m, 6 m]"},
+                                           {"at: [6 m, 6 m]", "at: [2 m, 6 m]"},
+                                           {"viscosity: 0.1 cP", "viscosity: 1000 cP"},
+                                           {"rate: 1.0e-5 m^3/s", "rate: 0.026 m^3/s"},
+                                           {"time: {end: 200 s, step: 1 s, max_step: 5 s}",
+                                            "time: {end: 0.3 s, step: 0.001 s, max_step: 0.005 s, "
+                                            "max_breaks_per_step: 5}"}});
+  const Scene s = parse_scene(text, "kgd_small.yaml (burst, 4 m wide, intact margin)");
+  RunOptions o;
+  o.cache_dir = "-";
+  o.quiet = true;
+  const RunResult r = simulate(s, o);
+  EXPECT_NEAR(r.end_time, 0.3, 1e-9);
+  EXPECT_GT(r.events.size(), 0u);
+  EXPECT_GT(r.intact_margin_bonds, 0);
+  EXPECT_EQ(r.summary.at("intact_margin_bonds").get<long>(), r.intact_margin_bonds);
+  const auto& eff = r.effects;
+  EXPECT_NE(std::find(eff.begin(), eff.end(), "intact_margin"), eff.end());
+  const Box& b = s.packing.box;
+  auto in_margin = [&](int i) {
+    const Packing& pk = r.packing;
+    return pk.x[i] - pk.r[i] < b.x0 + 0.5 || pk.x[i] + pk.r[i] > b.x1() - 0.5 ||
+           pk.y[i] - pk.r[i] < b.y0 + 0.5 || pk.y[i] + pk.r[i] > b.y1() - 0.5;
+  };
+  long in = 0;
+  for (const Event& ev : r.events) {
+    const Bond& bd = r.packing.bonds[ev.bond];
+    in += in_margin(bd.i) || in_margin(bd.j);
+  }
+  EXPECT_EQ(in, 0) << "of " << r.events.size() << " breaks";
+  EXPECT_LE(r.max_mass_balance_error, 1e-8);
+  for (double v : r.wellbores.at(0).pressure) ASSERT_TRUE(std::isfinite(v));
+}

@@ -234,3 +234,10 @@ TEST_F(BadInput, CheckBadScene) {
 }
 
 }  // namespace
+
+// domain.intact_margin: wider than a quarter of the smaller side leaves too little rock that
+// can break; the key's own line is named.
+TEST_F(BadInput, IntactMarginTooWide) {
+  expect_rejected(scene_with("  height: 6 m\n", "  height: 6 m\n  intact_margin: 2 m\n"), 5,
+                  "domain.intact_margin", {"at most a quarter", "6 m x 6 m"});
+}

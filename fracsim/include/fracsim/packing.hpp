@@ -77,8 +77,16 @@ int touched_walls(const Packing& pk, const Box& box, double gap, int i);
 // well along a wall (the seed's chapter 3 wells lie at the bottom of the domain, the wall
 // their symmetry plane) makes that whole wall part of the wellbore's side, not the
 // container.
+// `well_gap` (default: `gap`) is how near a wall a well disc must be for the wall to be the
+// well's: with a wide `gap` (domain.intact_margin) a well near but not on a wall keeps that
+// wall part of the container.
 std::vector<char> far_wall_discs(const Packing& pk, const Box& box, double gap,
-                                 const std::vector<std::vector<int>>& wells);
+                                 const std::vector<std::vector<int>>& wells, double well_gap = -1);
+
+// The discs whose centre lies within `radius` of the segment (x0, y0)-(x1, y1): a
+// wellbore's particle line.
+std::vector<int> discs_near_segment(const Packing& pk, double x0, double y0, double x1, double y1,
+                                    double radius);
 
 // generate_packing() with a file cache in `cache_dir` (HDF5 file named by the key); pass
 // "" to disable. `*from_cache` tells whether the cache was used.

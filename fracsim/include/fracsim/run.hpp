@@ -77,6 +77,7 @@ struct RunResult {
   // Bonds past the failure criterion under the in-situ stress alone, and those broken at
   // t = 0 as the rock settled under it (before pumping).
   long in_situ_overstressed_bonds = 0, in_situ_breaks = 0;
+  long intact_margin_bonds = 0;     // bonds held unbreakable by domain.intact_margin
   long relaxation_fallbacks = 0;    // mechanics solves the relaxation solver had to finish
   long mechanics_solves = 0;        // equilibrium solves in the coupled run
   long mechanics_passes = 0;        // their factor solves (active-set passes and refinements)

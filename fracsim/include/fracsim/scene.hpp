@@ -21,6 +21,9 @@ struct Scene {
   long seed = 1;
   std::string view = "plan";
   double thickness = 1.0;
+  // Bonds of particles within this distance of a wall no well lies on do not break
+  // (domain.intact_margin); 0: none.
+  double intact_margin = 0;
   std::string boundary =
       "walls";  // or "sneddon_far_field"  // out-of-plane (m): volumes and rates per this height
   PackingParams packing;
