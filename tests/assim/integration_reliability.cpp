@@ -19,9 +19,11 @@
 #include <nlohmann/json.hpp>
 
 #include "common/h5.hpp"
+#include "support/h5_compare.hpp"
 #include "support/process.hpp"
 
 namespace fs = std::filesystem;
+using fracpipe::test::expect_same_h5;
 using fracpipe::test::run_process;
 using fracpipe::test::slurp;
 
@@ -53,40 +55,6 @@ void write(const fs::path& p, const std::string& s) {
   std::ofstream(p) << s;
 }
 
-// Every dataset of assim.h5 (recursively) must be identical.
-void expect_same_h5(const std::string& a, const std::string& b) {
-  common::H5Reader ra(a), rb(b);
-  std::vector<std::string> stack{"/"};
-  int compared = 0;
-  while (!stack.empty()) {
-    const std::string g = stack.back();
-    stack.pop_back();
-    for (const auto& name : ra.list(g)) {
-      const std::string p = (g == "/" ? "" : g) + "/" + name;
-      ASSERT_TRUE(rb.exists(p)) << p;
-      std::vector<double> va, vb;
-      try {
-        va = ra.read_double(p);
-      } catch (const std::exception&) {
-        stack.push_back(p);  // a group (or an integer dataset, compared below)
-        try {
-          const auto ia = ra.read_int(p), ib = rb.read_int(p);
-          EXPECT_EQ(ia, ib) << p;
-          stack.pop_back();
-        } catch (const std::exception&) {
-        }
-        continue;
-      }
-      vb = rb.read_double(p);
-      ASSERT_EQ(va.size(), vb.size()) << p;
-      for (std::size_t i = 0; i < va.size(); ++i)
-        if (!(std::isnan(va[i]) && std::isnan(vb[i])))
-          ASSERT_EQ(va[i], vb[i]) << p << "[" << i << "]";
-      ++compared;
-    }
-  }
-  EXPECT_GT(compared, 20);
-}
 }  // namespace
 
 TEST(AssimReliability, KillMidCycleAndResumeGivesTheSameResult) {
@@ -122,7 +90,7 @@ TEST(AssimReliability, KillMidCycleAndResumeGivesTheSameResult) {
                         d / "resume.out"),
             0)
       << slurp(d / "resume.out");
-  expect_same_h5((d / "ref/assim.h5").string(), (d / "cut/assim.h5").string());
+  expect_same_h5((d / "ref/assim.h5").string(), (d / "cut/assim.h5").string(), 20);
   auto a = nlohmann::json::parse(slurp(d / "ref/summary.json"));
   auto b = nlohmann::json::parse(slurp(d / "cut/summary.json"));
   a.erase("seconds");

@@ -20,48 +20,17 @@
 
 #include "common/h5.hpp"
 #include "common/process.hpp"
+#include "support/h5_compare.hpp"
 #include "support/opm.hpp"
 #include "support/process.hpp"
 
 namespace fs = std::filesystem;
+using fracpipe::test::expect_same_h5;
 using fracpipe::test::run_process;
 using fracpipe::test::slurp;
 
 namespace {
 const std::string kExe = std::string(FRACPIPE_BINARY_DIR) + "/assim/assim";
-
-void expect_same_h5(const std::string& a, const std::string& b) {
-  common::H5Reader ra(a), rb(b);
-  std::vector<std::string> stack{"/"};
-  int compared = 0;
-  while (!stack.empty()) {
-    const std::string g = stack.back();
-    stack.pop_back();
-    for (const auto& name : ra.list(g)) {
-      const std::string p = (g == "/" ? "" : g) + "/" + name;
-      ASSERT_TRUE(rb.exists(p)) << p;
-      std::vector<double> va;
-      try {
-        va = ra.read_double(p);
-      } catch (const std::exception&) {
-        stack.push_back(p);
-        try {
-          EXPECT_EQ(ra.read_int(p), rb.read_int(p)) << p;
-          stack.pop_back();
-        } catch (const std::exception&) {
-        }
-        continue;
-      }
-      const auto vb = rb.read_double(p);
-      ASSERT_EQ(va.size(), vb.size()) << p;
-      for (std::size_t i = 0; i < va.size(); ++i)
-        if (!(std::isnan(va[i]) && std::isnan(vb[i])))
-          ASSERT_EQ(va[i], vb[i]) << p << "[" << i << "]";
-      ++compared;
-    }
-  }
-  EXPECT_GT(compared, 8);
-}
 
 using fracpipe::test::have_flow;
 
@@ -99,7 +68,7 @@ void kill_and_resume(const std::string& case_name, const std::string& method) {
                         d / "resume.out"),
             0)
       << slurp(d / "resume.out");
-  expect_same_h5((d / "ref/assim.h5").string(), (d / "cut/assim.h5").string());
+  expect_same_h5((d / "ref/assim.h5").string(), (d / "cut/assim.h5").string(), 8);
   auto a = nlohmann::json::parse(slurp(d / "ref/summary.json"));
   auto b = nlohmann::json::parse(slurp(d / "cut/summary.json"));
   EXPECT_EQ(a["forward"], "opm");
