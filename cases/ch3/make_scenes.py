@@ -24,10 +24,15 @@ RES = {"full": (0.4, 0.6), "test": (1.6, 2.4)}
 def scene(name, doc, wells, ratio=0.9, viscosity=10, modulus=40, strain=3.0e-4, end=180,
           res="test"):
     r0, r1 = RES[res]
+    # At full resolution the walls other than the well's are the intact far field: the bonds
+    # within 4 ft of them do not break (4 mean diameters; without it packing seed 11 has a
+    # weak spot 0.8 m from the right wall that its in-situ stress alone breaks, and that
+    # later bursts end the runs at: cases/ch3/README.md).
+    margin = ", intact_margin: 4 ft" if res == "full" else ""
     lines = [f"# Chapter 3: {doc}",
              f"# ({res} resolution; written by cases/ch3/make_scenes.py)",
              "seed: 11",
-             "domain: {width: 200 ft, height: 200 ft, thickness: 100 ft}",
+             "domain: {width: 200 ft, height: 200 ft, thickness: 100 ft" + margin + "}",
              f"particles: {{r_min: {r0} ft, r_max: {r1} ft}}",
              "rock:",
              f"  youngs_modulus: {modulus:g} GPa",

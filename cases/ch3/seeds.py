@@ -4,7 +4,7 @@ a near-chaotic fracture pattern, so a trend is judged on the median over seeds.
 
   cases/ch3/seeds.py OUT_DIR [--seeds 11,12,13] [--radius-scale 2] [--jobs 1]
                      [--fracsim build/fracsim/fracsim] [--scenes two_simultaneous]
-                     [--flow KEY=VALUE ...]
+                     [--flow KEY=VALUE ...] [--timeout SECONDS]
 
 Runs cases/ch3/full/<scene>*.yaml with the radii multiplied by --radius-scale (2: the slow
 test's 10 303 discs) and `seed:` replaced (and each --flow key added to the scene's `flow:` map, e.g.
@@ -49,15 +49,21 @@ def scene_text(path, scale, seed, flow=()):
     return text
 
 
-def run_fracsim(fracsim, scene, run_dir):
+def run_fracsim(fracsim, scene, run_dir, timeout=None):
     """`fracsim run SCENE --out RUN_DIR --quiet`, its output in RUN_DIR.log and its wall time
-    in RUN_DIR.wall; skipped when RUN_DIR/summary.json exists. Returns the exit code."""
+    in RUN_DIR.wall; skipped when RUN_DIR/summary.json exists. Returns the exit code, or
+    "timeout" when the run was killed after `timeout` seconds (RUN_DIR.timeout says so)."""
     if os.path.exists(os.path.join(run_dir, "summary.json")):
         return 0
     t0 = time.monotonic()
     with open(run_dir + ".log", "w") as log:
-        rc = subprocess.run([fracsim, "run", scene, "--out", run_dir, "--quiet"],
-                            stdout=log, stderr=subprocess.STDOUT).returncode
+        try:
+            rc = subprocess.run([fracsim, "run", scene, "--out", run_dir, "--quiet"],
+                                stdout=log, stderr=subprocess.STDOUT, timeout=timeout).returncode
+        except subprocess.TimeoutExpired:
+            with open(run_dir + ".timeout", "w") as f:
+                f.write(f"killed after {timeout:g} s\n")
+            return "timeout"
     if rc == 0:
         with open(run_dir + ".wall", "w") as f:
             f.write(f"{time.monotonic() - t0:.1f}\n")
@@ -73,10 +79,11 @@ def run_one(a, path, seed):
     if not os.path.exists(os.path.join(run_dir, "summary.json")):
         with open(scene, "w") as f:
             f.write(scene_text(path, a.radius_scale, seed, a.flow))
-    rc = run_fracsim(a.fracsim, scene, run_dir)
+    rc = run_fracsim(a.fracsim, scene, run_dir, a.timeout)
     if rc != 0:
-        print(f"{name} seed {seed}: fracsim exited {rc}; log {run_dir}.log", file=sys.stderr)
-        return name, seed, None, None
+        what = f"killed after {a.timeout:g} s" if rc == "timeout" else f"fracsim exited {rc}"
+        print(f"{name} seed {seed}: {what}; log {run_dir}.log", file=sys.stderr)
+        return name, seed, None, "timeout" if rc == "timeout" else None
     row = trends(run_dir)
     wall = open(run_dir + ".wall").read().strip() if os.path.exists(run_dir + ".wall") else ""
     return name, seed, row, wall
@@ -91,6 +98,8 @@ def main():
     ap.add_argument("--fracsim", default=os.path.join(ROOT, "build/fracsim/fracsim"))
     ap.add_argument("--scenes", default="two_simultaneous")
     ap.add_argument("--flow", action="append", default=[], metavar="KEY=VALUE")
+    ap.add_argument("--timeout", type=float, default=None,
+                    help="kill a run after this many seconds (it then gives no value)")
     a = ap.parse_args()
     seeds = [int(s) for s in a.seeds.split(",")]
     paths = sorted(glob.glob(os.path.join(ROOT, "cases/ch3/full", a.scenes + "*.yaml")))
@@ -102,6 +111,7 @@ def main():
         results = list(pool.map(lambda j: run_one(a, *j), jobs))
     table = {}
     rows = []
+    timed_out = {(name, seed) for name, seed, _, wall in results if wall == "timeout"}
     for name, seed, row, wall in results:
         dev = None
         if row and "away_deg" in row:
@@ -126,7 +136,8 @@ def main():
              "|---|" + "---|" * (len(seeds) + 2)]
     for name, by_seed in table.items():
         vals = [by_seed[s] for s in seeds if by_seed.get(s) is not None]
-        cells = [f"{by_seed[s]:.1f}" if by_seed.get(s) is not None else "-" for s in seeds]
+        cells = [f"{by_seed[s]:.1f}" if by_seed.get(s) is not None
+                 else ("timeout" if (name, s) in timed_out else "-") for s in seeds]
         med = f"{statistics.median(vals):.1f}" if vals else "-"
         mean = f"{statistics.mean(vals):.1f}" if vals else "-"
         lines.append(f"| {name} | " + " | ".join(cells) + f" | {med} | {mean} |")

@@ -293,7 +293,8 @@ const common::Schema& scene_schema() {
     tb.min = 1;
     s.boolean("time.stop_at_boundary", false,
               "End the run when a fracture joined to the fluid reaches a particle touching the "
-              "container, or throws one out, or an unstable burst (time.max_breaks_per_step) "
+              "container (or within one diameter of domain.intact_margin), or throws one out, or "
+              "an unstable burst (time.max_breaks_per_step) "
               "breaks a bond there, wet or not (the seed's runs end at the boundary; the walls "
               "hold the far field by imposed displacements, which a fracture cannot cut).");
 

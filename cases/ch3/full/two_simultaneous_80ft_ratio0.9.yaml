@@ -1,7 +1,7 @@
 # Chapter 3: two clusters 80 ft apart pumped together, S_hmin/S_Hmax = 0.9 (section 3.1.1, Table 3.1)
 # (full resolution; written by cases/ch3/make_scenes.py)
 seed: 11
-domain: {width: 200 ft, height: 200 ft, thickness: 100 ft}
+domain: {width: 200 ft, height: 200 ft, thickness: 100 ft, intact_margin: 4 ft}
 particles: {r_min: 0.4 ft, r_max: 0.6 ft}
 rock:
   youngs_modulus: 40 GPa
