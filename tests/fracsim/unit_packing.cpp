@@ -387,3 +387,35 @@ TEST(Packing, WallsAWellTouchesAreNotTheContainer) {
   EXPECT_GT(other_walls, 10);
   EXPECT_GT(interior, 10);
 }
+
+// The intact margin (domain.intact_margin) through far_wall_discs with a wide gap and the
+// wells' own gap: a well along the bottom wall keeps the bottom wall out of the margin, but
+// a disc within the margin of a side wall counts even in the bottom corner; a disc farther
+// than the margin from the side walls and the top does not. The well line is found by
+// discs_near_segment.
+TEST(Packing, IntactMarginSparesTheWallAWellLiesOn) {
+  PackingParams p = small_params();
+  const Packing pk = fracsim::generate_packing(p);
+  const double margin = 3 * p.r_max;
+  const double yw = p.box.y0 + p.r_max;  // the bottom row
+  const std::vector<int> well =
+      fracsim::discs_near_segment(pk, p.box.x0 + 2, yw, p.box.x1() - 2, yw, p.r_max);
+  ASSERT_GE(well.size(), 3u);
+  for (int i : well) {  // every one within r_max of the line, and between its ends
+    EXPECT_LE(std::abs(pk.y[i] - yw), p.r_max + 1e-12) << i;
+    EXPECT_GE(pk.x[i], p.box.x0 + 2 - p.r_max) << i;
+  }
+  const std::vector<char> in = fracsim::far_wall_discs(pk, p.box, margin, {well}, p.r_max);
+  int side = 0, bottom = 0;
+  for (std::size_t i = 0; i < pk.size(); ++i) {
+    const bool near_side = pk.x[i] - pk.r[i] < p.box.x0 + margin ||
+                           pk.x[i] + pk.r[i] > p.box.x1() - margin ||
+                           pk.y[i] + pk.r[i] > p.box.y1() - margin;
+    const bool is_well = std::find(well.begin(), well.end(), static_cast<int>(i)) != well.end();
+    EXPECT_EQ(in[i], near_side && !is_well) << "disc " << i << " at " << pk.x[i] << ", " << pk.y[i];
+    if (!near_side && pk.y[i] - pk.r[i] < p.box.y0 + margin) ++bottom;
+    if (near_side && pk.y[i] - pk.r[i] < p.box.y0 + margin) ++side;
+  }
+  EXPECT_GT(bottom, 5);  // within the margin of the bottom wall only: not in the margin
+  EXPECT_GT(side, 1);    // in a bottom corner: in the margin
+}
