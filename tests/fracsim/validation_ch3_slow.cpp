@@ -171,6 +171,15 @@ TEST(Ch3, TwoSimultaneousFracturesDeviateMoreAtLowAnisotropyAndCloseSpacing) {
 // a viscous loss of 1.1 MPa at the wellbore, while a perforation breaks down about 28 MPa
 // above the pressure a running fracture holds; the pattern changes only between 8 000 and
 // 80 000 cP, where the loss makes up that excess. Left as the issue states it.
+// MEASURED 2026-12-20, eighth session, with the 4 ft intact margin of the full scenes
+// (c0a84d2's code; `cases/ch3/seeds.py OUT --seeds 11 --scenes six_clusters_10cP`, and
+// 800cP, the same scenes through `fracsim run`): 10 cP 4 initiated (3, 4, 228, 5 breaks),
+// mean length 14.3 m (the main fracture 48.8 m); 800 cP 4 initiated (3, 16, 250, 5), 11.1 m
+// (the main one 32.8 m): PASSES on this packing, by the main fracture's length. Since the
+// fourth session's failure the closing flow solve, the best-iterate ending, the settling
+// under the in-situ stress (1 break here) and the margin all changed the paths, so which of
+// them made the difference is not known. Seeds 12 and 13 (same command): 2 / 24.5 m against
+// 2 / 20.8 m, and 1 / 52.0 m against 4 / 18.4 m: passes on those packings too.
 TEST(Ch3, HighViscosityInitiatesMoreClustersWithShorterFractures) {
   struct Count {
     int initiated = 0;
@@ -212,6 +221,13 @@ TEST(Ch3, HighViscosityInitiatesMoreClustersWithShorterFractures) {
 // 2.0 / 2.6, 7.3 / 19.8, 26.7 / 4.3, 21.7 / 14.3 -> medians 21.7 / 14.3: the median
 // assertion holds by 7.4 m, but per packing free is closer in 2, farther in 2 and equal in
 // 1: the treatment's effect is within the scatter of the paths at this resolution.
+// MEASURED 2026-12-20, eighth session, with the 4 ft intact margin of the full scenes
+// (c0a84d2's code, `cases/ch3/seeds.py OUT --seeds 11,12,13,14,15 --scenes two_sequential
+// --timeout 900`), fixed / free per seed 11-15, m: 33.1 / 33.2, 2.0 / 2.4, 33.3 / 33.3,
+// 26.7 / 5.5, 11.0 / 8.9 -> medians 26.7 / 8.9: PASSES by 15.8 m; per packing free is
+// closer in 2, about equal in 3: in seeds 11 and 13 the second fracture runs along the well
+// to the left wall's margin under both treatments (tips at x = 1.8-1.9 m, 78-88 deg off
+// S_Hmax; seed 13's two runs end identical, at a burst there).
 TEST(Ch3, FreeTreatmentBringsTheSecondSequentialFractureCloser) {
   auto distance = [](const std::string& name, long seed) -> double {
     const RunResult r = run_scene(name, seed);
