@@ -51,6 +51,11 @@
 // ending (758f073's code, same command): medians 0.5 / 0.9 at 40 ft 4.7 / 17.8, 60 ft 5.0 /
 // 8.0, 80 ft 1.9 / 6.0: the margin FAILS AT 60 AND 80 FT (3.0, 4.1 deg), the spacing trend
 // holds (table in cases/ch3/README.md).
+// Remeasured 2026-12-20, eighth session, with the 4 ft intact margin of the full scenes
+// (c0a84d2's code, same command with --timeout 600; 30 runs, 3 969 s of runs, none timed
+// out): medians 0.5 / 0.9 at 40 ft 4.7 / 16.9, 60 ft 3.5 / 5.9, 80 ft 3.2 / 7.5: the margin
+// FAILS AT 60 AND 80 FT (2.4, 4.3 deg) and the spacing trend FAILS FROM 60 TO 80 FT (5.9 <
+// 7.5); 40 ft holds both (table in cases/ch3/README.md).
 // Single-seed history (seed 11): passed at 40 and 60 ft and failed at 80 ft on 2026-12-17;
 // failed at every spacing after the loose-piece tether and burst rule (2026-12-18).
 #include <gtest/gtest.h>
