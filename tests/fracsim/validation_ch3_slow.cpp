@@ -184,7 +184,8 @@ TEST(Ch3, TwoSimultaneousFracturesDeviateMoreAtLowAnisotropyAndCloseSpacing) {
 // fourth session's failure the closing flow solve, the best-iterate ending, the settling
 // under the in-situ stress (1 break here) and the margin all changed the paths, so which of
 // them made the difference is not known. Seeds 12 and 13 (same command): 2 / 24.5 m against
-// 2 / 20.8 m, and 1 / 52.0 m against 4 / 18.4 m: passes on those packings too.
+// 2 / 20.8 m, and 1 / 52.0 m against 4 / 18.4 m: passes on those packings too; seed 14 3 /
+// 20.3 against 2 / 17.9 m fails on the count, seed 15 3 / 16.4 against 3 / 12.3 m passes.
 TEST(Ch3, HighViscosityInitiatesMoreClustersWithShorterFractures) {
   struct Count {
     int initiated = 0;
