@@ -207,7 +207,9 @@ TEST(Injection, UnstableBurstAtTheContainerEndsTheRun) {
 // domain.intact_margin: the walls stand for the intact far field, so the burst above, run
 // on with a 0.5 m margin (2.5 mean diameters), breaks no bond of a particle whose edge lies
 // within 0.5 m of a wall (checked here from the geometry, not from the bonds' strengths),
-// and still ends without NaN and with the fluid balance held.
+// and still ends without NaN and with the fluid balance held. Measured (2026-12-20, `fracsim
+// run` on the same scene, result.h5): without the margin 223 of the 564 broken bonds touch
+// such a particle; with it 0 of 79, 73 breaks.
 TEST(Injection, IntactMarginKeepsTheWallsWhole) {
   const std::string text = kgd_small_with({{"seed: 3", "seed: 6"},
                                            {"width: 12 m", "width: 4 m, intact_margin: 0.5 m"},
