@@ -196,7 +196,8 @@ TEST(Injection, UnstableBurstAtTheContainerEndsTheRun) {
       << stopped.stop_reason;
   EXPECT_LT(stopped.end_time, 0.3);
   EXPECT_NEAR(on.end_time, 0.3, 1e-9);
-  // Threshold: half the breaks of the run that goes on (measured 72 against 992).
+  // Threshold: half the breaks of the run that goes on (measured 72 against 992; remeasured
+  // 2026-12-20 with `fracsim run`: 72 at t = 0.154 s against 558 to 0.3 s).
   EXPECT_LT(2 * stopped.events.size(), on.events.size());
   for (const RunResult* r : {&stopped, &on}) {
     EXPECT_LE(r->max_mass_balance_error, 1e-8);
