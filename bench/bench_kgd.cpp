@@ -120,6 +120,11 @@ int main(int argc, char** argv) {
        ", voids_stay_open: true", "5 s"},
       {"relax1", "coupling relaxation 1 (the quasi-Newton's first step unrelaxed; 0.5 default)", "",
        ", coupling: {relaxation: 1.0}", "5 s"},
+      {"fs",
+       "coupling fixed_stress true (measured crack compliance as flow storage; false default)", "",
+       ", coupling: {fixed_stress: true}", "5 s"},
+      {"fsrelax1", "coupling fixed_stress true and relaxation 1", "",
+       ", coupling: {fixed_stress: true, relaxation: 1.0}", "5 s"},
       {"grow3", "time.growth 3 (the step after a step without breaks; 1.5 default)", "", "",
        "5 s, growth: 3"},
       {"dt20", "max_step 20 s", "", "", "20 s"}};

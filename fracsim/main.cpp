@@ -2,6 +2,7 @@
 // (exit 2: invalid input, exit 1: failure while running).
 #include <iostream>
 
+#include <spdlog/sinks/sink.h>
 #include <spdlog/spdlog.h>
 #include <CLI/CLI.hpp>
 
@@ -16,7 +17,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("fracsim ") + common::version());
   app.require_subcommand(1);
   std::string scene_path, out_dir;
-  bool quiet = false;
+  bool quiet = false, verbose = false;
   int threads = 1;
   auto* run = app.add_subcommand(
       "run", "Simulate a scene and write DIR/result.h5, result.xdmf, summary.json");
@@ -24,12 +25,20 @@ int main(int argc, char** argv) {
   run->add_option("--out", out_dir, "Output folder")->required();
   run->add_option("--threads", threads, "Threads (reserved; the solvers are single-threaded)");
   run->add_flag("--quiet", quiet, "Warnings and errors only");
+  run->add_flag("--verbose", verbose,
+                "Debug messages too: the effective configuration and every flow-mechanics "
+                "coupling iteration (pressure change, wet throats, fracture volume)")
+      ->excludes("--quiet");
   auto* check = app.add_subcommand("check", "Validate a scene without running it");
   check->add_option("scene", scene_path, "Scene YAML")->required();
   auto* keys = app.add_subcommand("keys", "Print the scene key reference (markdown)");
   CLI11_PARSE(app, argc, argv);
 
   common::setup_logging("fracsim", quiet);
+  if (verbose) {
+    for (auto& sink : spdlog::default_logger()->sinks()) sink->set_level(spdlog::level::debug);
+    spdlog::set_level(spdlog::level::debug);
+  }
   try {
     if (keys->parsed()) {
       std::cout << fracsim::scene_schema().reference_markdown("fracsim scene keys");

@@ -729,6 +729,7 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
     // One flow solve of the step from its start (pressures, bond states and fracture
     // volumes as the step began, so a bond broken in this step brings its whole opening as
     // new volume to fill) to the apertures of the current displacements.
+    long wet_throats = 0;  // of the last flow pass (for the debug log)
     auto flow_pass = [&](std::vector<char>* keep) {
       auto sc = timer.scope("flow");
       std::swap(m.state, state_start);
@@ -737,7 +738,8 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
       for (WellRt& wr : wells)
         for (ClusterRt& c : wr.clusters) c.vfrac_ref = cluster_fracture_volume(c);
       std::swap(m.state, state_start);
-      update_apertures(m, u, *lat, throat_bond, wet_pores, keep);
+      const std::vector<char> wet_now = update_apertures(m, u, *lat, throat_bond, wet_pores, keep);
+      wet_throats = std::count(wet_now.begin(), wet_now.end(), 1);
       ss = fs.step(dt);
       r.flow_factorizations += ss.refactored;
       r.flow_rank1_columns += ss.rank1_updates;
@@ -759,8 +761,70 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
       // (measured, benchmarks section 4: keeping it left 9 steps unconverged where none
       // were, and a run lost its equilibrium when kept across steps).
       accel.reset();
+      // flow.coupling.fixed_stress: the wet crack pores' compliance dV_k/dp, measured from
+      // the equilibrium under p_mech and under p_mech plus a small uniform rise on the wet
+      // pores (a column sum of the crack's compliance matrix: exact for a uniform pressure
+      // change, above the true answer for the others, so the stabilised map contracts).
+      std::vector<double> compliance;
+      if (scene.coupling_fixed_stress) {
+        auto sc = timer.scope("mechanics");
+        std::vector<char>* keep = keep_voids.empty() ? nullptr : &keep_voids;
+        apply_fluid_forces(p_mech);
+        const SolveStats s0 = solver.solve(m, u);
+        if (s0.converged) {
+          // Each open throat's fracture volume (half to each of its pores, as
+          // FlowLattice::fracture_volume counts it) at the two states. Only throats open in
+          // both count: a void or throat that opens between them brings its residual
+          // aperture and its pair's whole gap at once, a jump that no pressure change of the
+          // iteration's size answers linearly (measured on kgd_small.yaml's first step: such
+          // jumps made up 99% of the difference at a 1 kPa rise, and a compliance 75x the
+          // crack's stalled the round).
+          const std::vector<char> wet0 = update_apertures(m, u, *lat, throat_bond, wet_pores, keep);
+          const double h = lat->params().thickness, res = lat->params().residual_aperture;
+          auto throat_volume = [&](int th) {
+            return lat->is_open(th) ? (lat->aperture(th) + res) * lat->fracture_length(th) * h
+                                    : -1.0;
+          };
+          std::vector<double> vol0(lat->throats());
+          std::vector<char> wet_pore(lat->pores(), 0);
+          for (int th = 0; th < lat->throats(); ++th) {
+            vol0[th] = throat_volume(th);
+            if (wet0[th]) wet_pore[lat->throat(th).a] = wet_pore[lat->throat(th).b] = 1;
+          }
+          double pscale = 0;
+          for (double v : p_mech) pscale = std::max(pscale, std::abs(v));
+          const double eps = std::max(1e3, 1e-3 * pscale);
+          std::vector<double> pr = p_mech;
+          for (int k = 0; k < lat->pores(); ++k)
+            if (wet_pore[k]) pr[k] += eps;
+          apply_fluid_forces(pr);
+          Eigen::VectorXd u1 = u;
+          const SolveStats s1 = solver.solve(m, u1);
+          if (s1.converged) {
+            update_apertures(m, u1, *lat, throat_bond, wet_pores, keep);
+            compliance.assign(lat->pores(), 0.0);
+            for (int th = 0; th < lat->throats(); ++th) {
+              const double v1 = throat_volume(th);
+              if (vol0[th] < 0 || v1 < 0) continue;
+              for (int k : {lat->throat(th).a, lat->throat(th).b})
+                if (wet_pore[k]) compliance[k] += 0.5 * (v1 - vol0[th]) / eps;
+            }
+            for (double& c : compliance) c = std::max(0.0, c);
+          }
+        }
+        apply_fluid_forces(p_mech);
+        if (spdlog::should_log(spdlog::level::debug)) {
+          double csum = 0;
+          for (double v : compliance) csum += v;
+          spdlog::debug(
+              "t = {:.6g} s, round {}: fixed-stress crack compliance {:.4g} m3/MPa{}", t + dt,
+              round, csum * 1e6,
+              compliance.empty() ? " (not measured: a mechanics solve did not converge)" : "");
+        }
+      }
       for (int it = 0; it < scene.coupling_max_iterations; ++it) {
         ++passes;
+        if (!compliance.empty()) fs.set_stabilization(compliance, p_mech);
         flow_pass(keep_voids.empty() ? nullptr : &keep_voids);
         const std::vector<double>& p_new = fs.pressure();
         double num = 0, den = 0;
@@ -769,6 +833,16 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
           den += p_new[k] * p_new[k];
         }
         change = den > 0 ? std::sqrt(num / den) : std::sqrt(num);
+        if (spdlog::should_log(spdlog::level::debug)) {
+          double pmax = -std::numeric_limits<double>::infinity();
+          for (double v : p_new) pmax = std::max(pmax, v);
+          spdlog::debug(
+              "t = {:.6g} s (dt {:.3g} s), round {}, iteration {}: pressure change {:.3g}, {} wet "
+              "throats, fracture volume {:.6g} m3, highest pore pressure {:.4g} MPa, {} "
+              "quasi-Newton columns",
+              t + dt, dt, round, it, change, wet_throats, lat->total_fracture_volume(), pmax / 1e6,
+              accel.columns());
+        }
         if (change < best_change) {  // (p_mech, u) are an equilibrium pair here
           best_change = change;
           p_best = p_mech;
@@ -807,6 +881,7 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
           break;
         }
       }
+      fs.clear_stabilization();
       if (!reject_reason.empty()) {
         rejected = true;
         break;

@@ -500,6 +500,28 @@ void FlowSolver::analyse() {
   factored_dt_inv_ = -1;
 }
 
+void FlowSolver::set_stabilization(const std::vector<double>& c, const std::vector<double>& p_ref) {
+  const std::size_t n = static_cast<std::size_t>(lat_->pores());
+  if (c.size() != n || p_ref.size() != n)
+    throw std::invalid_argument("set_stabilization: one compliance and pressure per pore");
+  for (double v : c)
+    if (!(v >= 0) || !std::isfinite(v))
+      throw std::invalid_argument("set_stabilization: compliances must be finite and >= 0");
+  if (c != stab_c_) stab_changed_ = true;
+  stab_c_ = c;
+  stab_ref_ = p_ref;
+}
+
+void FlowSolver::clear_stabilization() {
+  if (!stab_c_.empty()) stab_changed_ = true;
+  stab_c_.clear();
+  stab_ref_.clear();
+}
+
+double FlowSolver::matrix_storage(int k) const {
+  return lat_->storage(k) + (stab_c_.empty() ? 0.0 : stab_c_[k]);
+}
+
 void FlowSolver::factorize(double dt_inv) {
   const FlowLattice& L = *lat_;
   Chol& C = *chol_;
@@ -509,8 +531,8 @@ void FlowSolver::factorize(double dt_inv) {
   std::fill_n(Ax, Ap[n], 0.0);
   factored_g_.resize(L.throats() + L.pores());
   for (int k : free_pores_) {
-    factored_g_[L.throats() + k] = L.storage(k);
-    Ax[C.diag_pos[free_index_[k]]] += dt_inv * L.storage(k);
+    factored_g_[L.throats() + k] = matrix_storage(k);
+    Ax[C.diag_pos[free_index_[k]]] += dt_inv * matrix_storage(k);
   }
   for (int t = 0; t < L.throats(); ++t) {
     const Throat& th = L.throat(t);
@@ -569,6 +591,7 @@ void FlowSolver::factorize(double dt_inv) {
   for (int k = 0; k < n; ++k) C.pinv[perm[k]] = k;
   factored_dt_inv_ = dt_inv;
   factored_revision_ = L.revision();
+  stab_changed_ = false;
   stale_ = 0;
 }
 
@@ -608,7 +631,7 @@ int FlowSolver::update_factor(double dt_inv) {
     add(a >= 0 ? a : b, a >= 0 ? b : -1, g - factored_g_[t]);
   }
   for (int k : free_pores_) {
-    const double s = L.storage(k);
+    const double s = matrix_storage(k);
     const int slot = L.throats() + k;
     if (s == factored_g_[slot]) continue;
     if (small(s, factored_g_[slot])) {
@@ -651,6 +674,7 @@ int FlowSolver::update_factor(double dt_inv) {
   }
   for (const auto& [slot, v] : changes) factored_g_[slot] = v;
   factored_revision_ = L.revision();
+  stab_changed_ = false;
   stale_ = skipped;
   return static_cast<int>(cols);
 }
@@ -663,8 +687,10 @@ void FlowSolver::residual(double dt, const std::vector<double>& p, std::vector<d
   for (int k : free_pores_) {
     const int j = free_index_[k];
     r[j] += q_[k];
-    if (dt > 0)
+    if (dt > 0) {
       r[j] -= (L.storage(k) * (p[k] - p_[k]) + (L.fracture_volume(k) - vfrac_ref_[k])) / dt;
+      if (!stab_c_.empty()) r[j] -= stab_c_[k] * (p[k] - stab_ref_[k]) / dt;
+    }
   }
   for (int t = 0; t < L.throats(); ++t) {
     const Throat& th = L.throat(t);
@@ -742,6 +768,7 @@ StepStats FlowSolver::solve(double dt) {
       if (dt > 0) {
         mb.stored += L.storage(k) * (pr[k] - p_[k]);
         mb.fracture += L.fracture_volume(k) - vfrac_ref_[k];
+        if (!stab_c_.empty()) mb.fracture += stab_c_[k] * (pr[k] - stab_ref_[k]);
       }
     }
     for (int t = 0; t < L.throats(); ++t) {
@@ -760,7 +787,7 @@ StepStats FlowSolver::solve(double dt) {
     if (factored_dt_inv_ != dt_inv) {
       factorize(dt_inv);
       st.refactored = true;
-    } else if (factored_revision_ != L.revision()) {
+    } else if (factored_revision_ != L.revision() || stab_changed_) {
       const int u = update_factor(dt_inv);
       if (u < 0) {
         factorize(dt_inv);

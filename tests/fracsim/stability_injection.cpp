@@ -247,3 +247,51 @@ TEST(Injection, IntactMarginKeepsTheWallsWhole) {
   EXPECT_LE(r.max_mass_balance_error, 1e-8);
   for (double v : r.wellbores.at(0).pressure) ASSERT_TRUE(std::isfinite(v));
 }
+
+// flow.coupling.fixed_stress changes how the coupling iterates, not what it converges to:
+// on the toughness notch (kgd_small.yaml) the wellbore pressure agrees with the default
+// coupling's, step for step, until the first bond breaks (both converge to the coupling's
+// 1e-4), in fewer coupling passes over the run; and the viscous burst scene above stays
+// finite and conserving with it.
+TEST(Injection, FixedStressCouplingKeepsTheFixedPoint) {
+  auto run = [](const std::string& text, const char* name) {
+    Scene s = parse_scene(text, name);
+    RunOptions o;
+    o.cache_dir = "-";
+    o.quiet = true;
+    return simulate(s, o);
+  };
+  const RunResult plain = run(kgd_small_with({}), "kgd_small.yaml");
+  const RunResult fs = run(kgd_small_with({{"flow: {", "flow: {coupling: {fixed_stress: true}, "}}),
+                           "kgd_small.yaml (fixed stress)");
+  ASSERT_FALSE(plain.events.empty());
+  ASSERT_FALSE(fs.events.empty());
+  const double first_break = std::min(plain.events.front().time, fs.events.front().time);
+  const WellboreSeries &a = plain.wellbores.at(0), &b = fs.wellbores.at(0);
+  int compared = 0;
+  for (std::size_t k = 0; k < std::min(a.time.size(), b.time.size()); ++k) {
+    if (a.time[k] >= first_break) break;
+    ASSERT_DOUBLE_EQ(a.time[k], b.time[k]);
+    EXPECT_NEAR(b.pressure[k], a.pressure[k], 1e-3 * std::abs(a.pressure[k])) << a.time[k];
+    ++compared;
+  }
+  EXPECT_GT(compared, 5);
+  EXPECT_LE(fs.max_mass_balance_error, 1e-8);
+  EXPECT_LT(fs.coupling_passes, plain.coupling_passes);
+  std::printf("kgd_small: %d steps compared; coupling passes %ld (fixed stress) vs %ld\n", compared,
+              fs.coupling_passes, plain.coupling_passes);
+  const RunResult burst =
+      run(kgd_small_with(
+              {{"viscosity: 0.1 cP", "viscosity: 1000 cP"},
+               {"rate: 1.0e-5 m^3/s", "rate: 0.026 m^3/s"},
+               {"flow: {", "flow: {coupling: {fixed_stress: true}, "},
+               {"time: {end: 200 s, step: 1 s, max_step: 5 s}",
+                "time: {end: 0.12 s, step: 0.001 s, max_step: 0.005 s, max_breaks_per_step: 5}"}}),
+          "kgd_small.yaml (burst, fixed stress)");
+  EXPECT_NEAR(burst.end_time, 0.12, 1e-9);
+  EXPECT_LE(burst.max_mass_balance_error, 1e-8);
+  for (double v : burst.wellbores.at(0).pressure) ASSERT_TRUE(std::isfinite(v));
+  for (double v : burst.pore_pressure) ASSERT_TRUE(std::isfinite(v));
+  std::printf("viscous burst with fixed stress: %zu breaks, %ld bursts kept, %ld passes\n",
+              burst.events.size(), burst.unstable_bursts, burst.coupling_passes);
+}

@@ -366,3 +366,49 @@ TEST(FlowSolver, FixedSetChangesAndSingularSteady) {
     EXPECT_LE(v, 1e5 + 1e-6);  // maximum principle (positive transmissibilities)
   }
 }
+
+// The fixed-stress term of the coupling (FlowSolver::set_stabilization): extra storage
+// c_k (p_k - p_ref_k) on the crack pores. It leaves a solution with p = p_ref unchanged (the
+// coupling's fixed point), it is counted in the stabilised step's balance, and a step after
+// clear_stabilization() is the plain one again.
+TEST(FlowSolver, FixedStressTermKeepsTheFixedPoint) {
+  CrackPair c(FlowSolverOptions{}, FlowSolverOptions{});
+  FlowLattice& L = c.L;
+  FlowSolver &a = c.a, &b = c.b;
+  for (int t : c.crack) L.set_aperture(t, 1e-4);
+  for (FlowSolver* sv : {&a, &b}) sv->set_pressure(sv->pressure());  // the open crack as reference
+  std::vector<double> comp(L.pores(), 0.0);
+  for (int t : c.crack) comp[L.throat(t).a] = comp[L.throat(t).b] = 1e-12;  // m^3/Pa
+  // Step 1: b plain; a with the term about b's answer gives b's answer.
+  b.step(10.0);
+  a.set_stabilization(comp, b.pressure());
+  const StepStats s1 = a.step(10.0);
+  EXPECT_LE(relative_pressure_difference(a, b), fracpipe::tol::kFactorAgreement);
+  EXPECT_LT(s1.balance.relative_error(), fracpipe::tol::kMassBalance);
+  EXPECT_GT(s1.rank1_updates + static_cast<int>(s1.refactored), 0);  // the factor follows c
+  // Step 2: about the step's start pressure the term holds the pressure back (the crack
+  // opens under its rise), and the stabilised balance still closes.
+  const int src = L.throat(c.crack[c.crack.size() / 2]).a;
+  const double before = a.pressure()[src];
+  a.set_stabilization(comp, a.pressure());
+  const StepStats s2 = a.step(10.0), p2 = b.step(10.0);
+  EXPECT_GT(b.pressure()[src], before);  // the injection raises it
+  EXPECT_GT(a.pressure()[src], before);
+  EXPECT_LT(a.pressure()[src], b.pressure()[src]);
+  EXPECT_LT(s2.balance.relative_error(), fracpipe::tol::kMassBalance);
+  EXPECT_LT(p2.balance.relative_error(), fracpipe::tol::kMassBalance);
+  // Cleared: a redoes b's step 2 from b's step-1 state exactly.
+  a.clear_stabilization();
+  std::vector<double> p1b = b.pressure();
+  EXPECT_THROW(a.set_stabilization(std::vector<double>(3, 0.0), p1b), std::invalid_argument);
+  std::vector<double> neg(L.pores(), 0.0);
+  neg[0] = -1;
+  EXPECT_THROW(a.set_stabilization(neg, p1b), std::invalid_argument);
+  EXPECT_FALSE(a.stabilized());
+  a.set_pressure(p1b);
+  b.set_pressure(p1b);
+  const StepStats s3 = a.step(10.0);
+  b.step(10.0);
+  EXPECT_LE(relative_pressure_difference(a, b), fracpipe::tol::kFactorAgreement);
+  EXPECT_LT(s3.balance.relative_error(), fracpipe::tol::kMassBalance);
+}

@@ -221,6 +221,16 @@ class FlowSolver {
   void set_pressure(const std::vector<double>& p);
   const std::vector<double>& pressure() const { return p_; }
 
+  // A fixed-stress term for the flow-mechanics coupling: until cleared, each step takes pore
+  // k's fracture volume as its current one plus c[k] (p_k - p_ref[k]) (c in m^3/Pa: the
+  // crack's compliance, measured from the mechanics), so a coupling iteration's flow answer
+  // already sees how the crack opens under its own pressure change. Zero at p = p_ref: the
+  // coupling's fixed point is unchanged. The step's balance counts the term as fracture
+  // volume; a step solved after clear_stabilization() balances the physical volumes only.
+  void set_stabilization(const std::vector<double>& c, const std::vector<double>& p_ref);
+  void clear_stabilization();
+  bool stabilized() const { return !stab_c_.empty(); }
+
   // One backward-Euler step of length dt (s). Fracture volume changes since the last step
   // (the lattice's apertures, set by the caller from the mechanics) act as given sinks.
   StepStats step(double dt);
@@ -239,10 +249,13 @@ class FlowSolver {
   void factorize(double dt_inv);
   int update_factor(double dt_inv);
   void residual(double dt, const std::vector<double>& p, std::vector<double>& r) const;
+  double matrix_storage(int k) const;  // storage plus the fixed-stress term (m^3/Pa)
   struct Chol;
   const FlowLattice* lat_;
   FlowSolverOptions opt_;
   std::vector<double> p_, q_, vfrac_ref_;
+  std::vector<double> stab_c_, stab_ref_;  // empty without the fixed-stress term
+  bool stab_changed_ = false;
   std::vector<char> fixed_;
   std::vector<int> group_;  // per pore, -1 when not linked
   int groups_ = 0;
