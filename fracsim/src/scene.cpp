@@ -218,14 +218,16 @@ const common::Schema& scene_schema() {
              "iqn-ils: interface quasi-Newton from all iterations of the step (least "
              "squares); aitken: dynamic under-relaxation from the last two iterations; none: "
              "the fixed flow.coupling.relaxation.");
-    s.boolean("flow.coupling.fixed_stress", false,
+    s.boolean("flow.coupling.fixed_stress", true,
               "true: each round of coupling iterations first measures the wet crack pores' "
               "compliance (two mechanics solves: the crack pressures and the same plus a small "
               "uniform rise, dV/dp per pore) and each iteration's flow solve takes it as extra "
               "storage about the pressure the mechanics saw (a fixed-stress split), so the "
               "flow answer already sees the crack open under its own pressure change; the "
-              "fixed point is the same, and the step's closing flow solve is without it. "
-              "false: the flow answer at the displacements of the last iteration.");
+              "fixed point is the same, and the step's closing flow solve is without it "
+              "(measured, six-cluster scenes at 10 303 discs, 10 runs: 0.58 of the wall time, "
+              "docs/benchmarks.md section 5). false: the flow answer at the displacements of "
+              "the last iteration.");
     s.list("injection", "Point sources (seed ch. 4): fluid injected into the pore at a point.");
     s.vector("injection[].at", kLength, 2, std::nullopt, "Where [x, y].").required = true;
     auto& rate = s.quantity("injection[].rate", common::dim::kRate, std::nullopt,

@@ -248,7 +248,8 @@ TEST(Injection, IntactMarginKeepsTheWallsWhole) {
   for (double v : r.wellbores.at(0).pressure) ASSERT_TRUE(std::isfinite(v));
 }
 
-// flow.coupling.fixed_stress changes how the coupling iterates, not what it converges to:
+// flow.coupling.fixed_stress (the default) changes how the coupling iterates, not what it
+// converges to:
 // on the toughness notch (kgd_small.yaml) the wellbore pressure agrees with the default
 // coupling's, step for step, until the first bond breaks (both converge to the coupling's
 // 1e-4), in fewer coupling passes over the run; and the viscous burst scene above stays
@@ -261,7 +262,9 @@ TEST(Injection, FixedStressCouplingKeepsTheFixedPoint) {
     o.quiet = true;
     return simulate(s, o);
   };
-  const RunResult plain = run(kgd_small_with({}), "kgd_small.yaml");
+  const RunResult plain =
+      run(kgd_small_with({{"flow: {", "flow: {coupling: {fixed_stress: false}, "}}),
+          "kgd_small.yaml (plain coupling)");
   const RunResult fs = run(kgd_small_with({{"flow: {", "flow: {coupling: {fixed_stress: true}, "}}),
                            "kgd_small.yaml (fixed stress)");
   ASSERT_FALSE(plain.events.empty());
