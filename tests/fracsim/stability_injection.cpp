@@ -143,7 +143,8 @@ TEST(Injection, FilledNotchStartsAtItsFluidPressure) {
 // An unstable burst: the viscous notch with at most 5 breaks per step. Where the breaks do
 // not shrink with the step (a cascade at the step's starting pressure), the step is kept
 // after three cuts at the same time or below 1e-2 of time.step, instead of crawling on at
-// the smallest step (measured: 59 breaks, 2 bursts kept, 17 cuts, 88 steps, 14 s).
+// the smallest step (measured: 59 breaks, 2 bursts kept, 17 cuts, 88 steps, 14 s; with the
+// fixed-stress coupling, the default since 2026-12-21: 61 breaks, 2 kept, 22 cuts, 103 steps).
 TEST(Injection, UnstableBurstIsKeptInsteadOfCrawling) {
   const std::string text = kgd_small_with(
       {{"viscosity: 0.1 cP", "viscosity: 1000 cP"},
@@ -157,7 +158,7 @@ TEST(Injection, UnstableBurstIsKeptInsteadOfCrawling) {
   const RunResult r = simulate(s, o);
   EXPECT_NEAR(r.end_time, 0.12, 1e-9);
   EXPECT_GE(r.unstable_bursts, 1);
-  EXPECT_LT(r.flow_steps, 200);  // 88 measured; crawling at 1e-9 s steps would not end
+  EXPECT_LT(r.flow_steps, 200);  // 103 measured; crawling at 1e-9 s steps would not end
   EXPECT_LE(r.max_mass_balance_error, 1e-8);
   for (double v : r.wellbores.at(0).pressure) ASSERT_TRUE(std::isfinite(v));
   EXPECT_EQ(r.summary["unstable_bursts"].get<long>(), r.unstable_bursts);
@@ -168,7 +169,9 @@ TEST(Injection, UnstableBurstIsKeptInsteadOfCrawling) {
 // wet or not. Packing seed 6: there the burst's breaks reach the wall ahead of the fluid
 // (measured after the closing flow solve, 2026-12-18: the run stops at t = 0.154 s after 72
 // breaks; without the key it goes on to 0.3 s and crushes the rock against the walls, 992
-// breaks, 801 particles broken loose). With seeds 3, 4, 5 and 7 the fluid follows the
+// breaks, 801 particles broken loose; with the fixed-stress coupling, 2026-12-21, `fracsim
+// run`: 80 breaks to t = 0.166 s, and 407 breaks to 0.3 s without the key, 80 particles
+// loose). With seeds 3, 4, 5 and 7 (not rechecked since) the fluid follows the
 // same burst to the wall and the run stops by the wet-fracture rule instead.
 TEST(Injection, UnstableBurstAtTheContainerEndsTheRun) {
   auto run = [](bool stop) {
@@ -197,7 +200,8 @@ TEST(Injection, UnstableBurstAtTheContainerEndsTheRun) {
   EXPECT_LT(stopped.end_time, 0.3);
   EXPECT_NEAR(on.end_time, 0.3, 1e-9);
   // Threshold: half the breaks of the run that goes on (measured 72 against 992; remeasured
-  // 2026-12-20 with `fracsim run`: 72 at t = 0.154 s against 558 to 0.3 s).
+  // 2026-12-20 with `fracsim run`: 72 at t = 0.154 s against 558 to 0.3 s; 2026-12-21 with the
+  // fixed-stress coupling: 80 against 407).
   EXPECT_LT(2 * stopped.events.size(), on.events.size());
   for (const RunResult* r : {&stopped, &on}) {
     EXPECT_LE(r->max_mass_balance_error, 1e-8);
@@ -210,7 +214,8 @@ TEST(Injection, UnstableBurstAtTheContainerEndsTheRun) {
 // within 0.5 m of a wall (checked here from the geometry, not from the bonds' strengths),
 // and still ends without NaN and with the fluid balance held. Measured (2026-12-20, `fracsim
 // run` on the same scene, result.h5): without the margin 223 of the 564 broken bonds touch
-// such a particle; with it 0 of 79, 73 breaks.
+// such a particle; with it 0 of 79, 73 breaks. With the fixed-stress coupling (2026-12-21):
+// without the margin 150 of 413 (407 breaks and the 6 cut notch bonds); with it 76 breaks.
 TEST(Injection, IntactMarginKeepsTheWallsWhole) {
   const std::string text = kgd_small_with({{"seed: 3", "seed: 6"},
                                            {"width: 12 m", "width: 4 m, intact_margin: 0.5 m"},

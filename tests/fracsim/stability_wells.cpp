@@ -90,7 +90,8 @@ void expect_sound(const RunResult& r, const char* what, bool clusters_take_all =
       taken += w.cluster_rate[c][k] * (w.time[k] - (k ? w.time[k - 1] : 0.0));
   if (clusters_take_all)
     EXPECT_NEAR(taken, w.injected, 1e-9 * w.injected) << what;
-  else  // the open-hole wall is linked to the wellbore too and takes a share (measured 37%)
+  else  // the open-hole wall is linked to the wellbore too and takes a share (measured 37%;
+        // 67% with the fixed-stress coupling, 2026-12-21)
     EXPECT_LT(taken, 0.99 * w.injected) << what;
   const double peak = *std::max_element(w.pressure.begin(), w.pressure.end());
   std::printf(
@@ -150,7 +151,8 @@ TEST(Wells, QuickstartBreaksDownAndSplitsTheRate) {
   ASSERT_EQ(w.cluster_rate.size(), 2u);
   const auto peak = std::max_element(w.pressure.begin(), w.pressure.end());
   EXPECT_LT(peak - w.pressure.begin(), static_cast<long>(w.pressure.size()) - 1);
-  // Breakdown: the pressure falls after the peak (measured 0.76 of it at the end; before the
+  // Breakdown: the pressure falls after the peak (measured 0.76 of it at the end, 0.64 with
+  // the fixed-stress coupling of 2026-12-21, 22.2 to 14.1 MPa; before the
   // coupling had Aitken acceleration it collapsed to 0.22 with unconverged iterations).
   EXPECT_LT(w.pressure.back(), 0.9 * *peak);
   EXPECT_GT(r.events.size(), 10u);

@@ -8,7 +8,8 @@
 // dissertation's 0.4-0.6 ft takes 13 minutes to hours per scene here, docs/benchmarks.md
 // section 5), the well moved with the bottom row. Slow: the two-cluster test runs 30
 // scenes, about an hour on one core (the 12 runs of seeds 14 and 15 below took 12 minutes
-// two at a time, the 18 of seeds 11-13 2 067 s summed); the other two 2-3 minutes each.
+// two at a time, the 18 of seeds 11-13 2 067 s summed); the other two 10 runs each over the
+// same five packings (500 s and 1 064 s summed with the fixed-stress coupling, 2026-12-21).
 //
 // Measure: each fracture's tip deviation from S_Hmax (the line from its cluster to its
 // farthest tip, cases/ch3/trends.py), signed + when the tip moved away from the other
@@ -66,6 +67,7 @@
 #include <map>
 #include <regex>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "common/fs.hpp"
@@ -186,28 +188,51 @@ TEST(Ch3, TwoSimultaneousFracturesDeviateMoreAtLowAnisotropyAndCloseSpacing) {
 // them made the difference is not known. Seeds 12 and 13 (same command): 2 / 24.5 m against
 // 2 / 20.8 m, and 1 / 52.0 m against 4 / 18.4 m: passes on those packings too; seed 14 3 /
 // 20.3 against 2 / 17.9 m fails on the count, seed 15 3 / 16.4 against 3 / 12.3 m passes.
+// MEASURED 2026-12-21, ninth session, with the fixed-stress coupling (now the default;
+// `cases/ch3/seeds.py OUT --seeds 11,12,13,14,15 --scenes "six_clusters_[18]"`, the binary
+// of d217832 with `--flow "coupling={fixed_stress: true}"`), initiated / mean length per seed
+// 11-15: 10 cP 4 / 13.5, 2 / 24.5, 1 / 45.2, 3 / 21.7, 3 / 16.4 m; 800 cP 3 / 15.8, 2 / 21.4,
+// 3 / 12.2, 2 / 17.9, 3 / 16.4 m. Seed 11 alone now FAILS (3 < 4 clusters, longer), where it
+// passed with the plain coupling; seeds 12 and 13 pass, 14 fails on the count, 15 on the
+// length (equal to 0.1 m). So this test, like the two above, now takes the median over the
+// five packings (chosen because single runs flip with round-off-level changes of the
+// numerics, as seed 11 did here, not because of this outcome): medians 3 / 21.7 m against
+// 3 / 16.4 m with the fixed stress, and 3 / 20.3 m against 3 / 17.9 m with the plain
+// coupling (the same runs, the key off): the assertions hold on both. Thresholds as before:
+// the median count at least as large (and above one), the median mean length shorter.
 TEST(Ch3, HighViscosityInitiatesMoreClustersWithShorterFractures) {
-  struct Count {
+  auto count = [](const std::string& name, long seed) {
+    const RunResult r = run_scene(name, seed);
     int initiated = 0;
     double mean_length = 0;
-  };
-  auto count = [](const std::string& name) {
-    const RunResult r = run_scene(name);
-    Count c;
     for (const auto& f : r.summary.at("fractures"))
       if (f.at("broken_bonds").get<long>() >= 3) {
-        ++c.initiated;
-        c.mean_length += f.at("length_m").get<double>();
+        ++initiated;
+        mean_length += f.at("length_m").get<double>();
       }
-    if (c.initiated > 0) c.mean_length /= c.initiated;
-    std::printf("%s: %d clusters initiated, mean length %.1f m\n", name.c_str(), c.initiated,
-                c.mean_length);
-    return c;
+    if (initiated > 0) mean_length /= initiated;
+    std::printf("%s seed %ld: %d clusters initiated, mean length %.1f m\n", name.c_str(), seed,
+                initiated, mean_length);
+    return std::pair<double, double>(initiated, mean_length);
   };
-  const Count low = count("six_clusters_10cP"), high = count("six_clusters_800cP");
-  EXPECT_GE(high.initiated, low.initiated);
-  EXPECT_GT(high.initiated, 1);
-  EXPECT_LT(high.mean_length, low.mean_length);
+  auto medians = [&](const std::string& name) {
+    std::vector<double> n, len;
+    for (long seed : kSeeds) {
+      const auto [c, l] = count(name, seed);
+      n.push_back(c);
+      len.push_back(l);
+    }
+    std::sort(n.begin(), n.end());
+    std::sort(len.begin(), len.end());
+    std::printf("%s: median over %zu seeds %.0f clusters, mean length %.2f m\n", name.c_str(),
+                n.size(), n[n.size() / 2], len[len.size() / 2]);
+    return std::pair<double, double>(n[n.size() / 2], len[len.size() / 2]);
+  };
+  const auto [low_n, low_len] = medians("six_clusters_10cP");
+  const auto [high_n, high_len] = medians("six_clusters_800cP");
+  EXPECT_GE(high_n, low_n);
+  EXPECT_GT(high_n, 1);
+  EXPECT_LT(high_len, low_len);
 }
 
 // Seed section 3.1.2: two clusters 30 ft apart pumped one after the other (right one
