@@ -57,6 +57,11 @@
 // out): medians 0.5 / 0.9 at 40 ft 4.7 / 16.9, 60 ft 3.5 / 5.9, 80 ft 3.2 / 7.5: the margin
 // FAILS AT 60 AND 80 FT (2.4, 4.3 deg) and the spacing trend FAILS FROM 60 TO 80 FT (5.9 <
 // 7.5); 40 ft holds both (table in cases/ch3/README.md).
+// Remeasured 2026-12-21, ninth session, with the fixed-stress coupling, now the default (the
+// binary of d217832, same command with --flow "coupling={fixed_stress: true}"; 30 runs,
+// 3 428 s): medians 0.5 / 0.9 at 40 ft 5.3 / 18.6, 60 ft 5.3 / 7.0, 80 ft 4.1 / 7.7: the
+// margin FAILS AT 60 AND 80 FT (1.7, 3.6 deg) and the spacing trend FAILS FROM 60 TO 80 FT
+// (7.0 < 7.7); 40 ft holds both: the same failures as before (table in cases/ch3/README.md).
 // Single-seed history (seed 11): passed at 40 and 60 ft and failed at 80 ft on 2026-12-17;
 // failed at every spacing after the loose-piece tether and burst rule (2026-12-18).
 #include <gtest/gtest.h>
@@ -259,6 +264,10 @@ TEST(Ch3, HighViscosityInitiatesMoreClustersWithShorterFractures) {
 // closer in 2, about equal in 3: in seeds 11 and 13 the second fracture runs along the well
 // to the left wall's margin under both treatments (tips at x = 1.8-1.9 m, 78-88 deg off
 // S_Hmax; seed 13's two runs end identical, at a burst there).
+// MEASURED 2026-12-21, ninth session, with the fixed-stress coupling, now the default (the
+// binary of d217832, same command with --flow "coupling={fixed_stress: true}"), fixed / free
+// per seed 11-15, m: 20.8 / 4.7, 2.0 / 2.4, 0.7 / 24.8, 27.5 / 4.3, 9.2 / 9.2 -> medians
+// 9.2 / 4.7: PASSES by 2.5 m; per packing free is closer in 2, farther in 2, equal in 1.
 TEST(Ch3, FreeTreatmentBringsTheSecondSequentialFractureCloser) {
   auto distance = [](const std::string& name, long seed) -> double {
     const RunResult r = run_scene(name, seed);
