@@ -205,6 +205,8 @@ TEST(Ch3, TwoSimultaneousFracturesDeviateMoreAtLowAnisotropyAndCloseSpacing) {
 // 3 / 16.4 m with the fixed stress, and 3 / 20.3 m against 3 / 17.9 m with the plain
 // coupling (the same runs, the key off): the assertions hold on both. Thresholds as before:
 // the median count at least as large (and above one), the median mean length shorter.
+// Run alone 2026-12-21 (`--gtest_filter='*HighViscosity*'`, 780 s beside a CI run): PASSES,
+// with the per-seed values above.
 TEST(Ch3, HighViscosityInitiatesMoreClustersWithShorterFractures) {
   auto count = [](const std::string& name, long seed) {
     const RunResult r = run_scene(name, seed);
