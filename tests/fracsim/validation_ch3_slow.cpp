@@ -270,6 +270,8 @@ TEST(Ch3, HighViscosityInitiatesMoreClustersWithShorterFractures) {
 // binary of d217832, same command with --flow "coupling={fixed_stress: true}"), fixed / free
 // per seed 11-15, m: 20.8 / 4.7, 2.0 / 2.4, 0.7 / 24.8, 27.5 / 4.3, 9.2 / 9.2 -> medians
 // 9.2 / 4.7: PASSES by 2.5 m; per packing free is closer in 2, farther in 2, equal in 1.
+// Run alone 2026-12-21 (`--gtest_filter='*FreeTreatment*'`, 1 208 s beside a CI run and
+// another slow test): PASSES, medians 9.24 / 4.66 m, the per-seed values above.
 TEST(Ch3, FreeTreatmentBringsTheSecondSequentialFractureCloser) {
   auto distance = [](const std::string& name, long seed) -> double {
     const RunResult r = run_scene(name, seed);
