@@ -920,6 +920,11 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
         auto sc = timer.scope("breaking");
         BreakOptions bo = scene.breaking;
         bo.max_breaks = std::min<long>(bo.max_breaks, scene.max_breaks_per_time_step + 1);
+        // A step kept as an unstable burst breaks on round by round; its cascade is spread
+        // over many tips, so separated bonds may break in one solve (mechanics.
+        // burst_bonds_per_solve, BreakOptions::batch_separation).
+        if (burst_step)
+          bo.bonds_per_solve = std::max(bo.bonds_per_solve, scene.burst_bonds_per_solve);
         bo.after_breaks = [&] { apply_fluid_forces(p_mech); };  // a piece may be loose now
         bs = equilibrate_and_break(m, solver, u, t + dt, bo, r.events);
         if (check_displacements(t + dt, dt, min_dt, "breaking")) {

@@ -237,21 +237,48 @@ BreakStats equilibrate_and_break(Model& m, MechanicsSolver& solver, Eigen::Vecto
     st.last = solver.solve(m, u);
     ++st.solves;
     std::vector<double> tau = failure_indices(m, u);
-    std::vector<int> order(tau.size());
-    std::iota(order.begin(), order.end(), 0);
-    const int k = std::min<int>(std::max(1, o.bonds_per_solve), static_cast<int>(order.size()));
-    if (k == 0) break;
+    if (tau.empty()) break;
+    const int k = std::max(1, o.bonds_per_solve);
     // Largest first; ties broken by index so the order is deterministic.
-    std::partial_sort(order.begin(), order.begin() + k, order.end(),
-                      [&](int a, int b) { return tau[a] > tau[b] || (tau[a] == tau[b] && a < b); });
+    auto worse = [&](int a, int b) { return tau[a] > tau[b] || (tau[a] == tau[b] && a < b); };
+    std::vector<int> order;
+    if (k == 1) {
+      int w = 0;
+      for (int b = 1; b < static_cast<int>(tau.size()); ++b)
+        if (worse(b, w)) w = b;
+      order.push_back(w);
+    } else {
+      // The bonds over the limit, worst first, each kept unless it lies near one already
+      // taken for this batch (BreakOptions::batch_separation).
+      std::vector<int> over;
+      for (int b = 0; b < static_cast<int>(tau.size()); ++b)
+        if (tau[b] > 1.0) over.push_back(b);
+      std::sort(over.begin(), over.end(), worse);
+      for (int b : over) {
+        if (static_cast<int>(order.size()) >= k) break;
+        const Bond& bb = p.bonds[b];
+        const double bx = 0.5 * (p.x[bb.i] + p.x[bb.j]), by = 0.5 * (p.y[bb.i] + p.y[bb.j]);
+        bool near = false;
+        for (int a : order) {
+          const Bond& ba = p.bonds[a];
+          const double ax = 0.5 * (p.x[ba.i] + p.x[ba.j]), ay = 0.5 * (p.y[ba.i] + p.y[ba.j]);
+          const double d = o.batch_separation * 0.5 * (ba.length0 + bb.length0);
+          if ((ax - bx) * (ax - bx) + (ay - by) * (ay - by) < d * d) {
+            near = true;
+            break;
+          }
+        }
+        if (!near) order.push_back(b);
+      }
+      if (order.empty()) order.push_back(0);  // none over: tau[0] <= 1 ends the loop below
+    }
     st.max_tau = tau[order[0]];
     if (st.max_tau <= 1.0) break;
     if (st.breaks >= o.max_breaks) {
       st.hit_limit = true;
       break;
     }
-    for (int q = 0; q < k; ++q) {
-      const int b = order[q];
+    for (int b : order) {
       if (tau[b] <= 1.0) break;
       const Bond& bd = p.bonds[b];
       const Dofs6 ub = m.bond_dofs(b, u);

@@ -134,6 +134,16 @@ const common::Schema& scene_schema() {
                          "Bonds broken per re-solve (the seed breaks one at a time).");
     bp.min = 1;
     bp.max = 1000;
+    auto& bb = s.integer("mechanics.burst_bonds_per_solve", 1,
+                         "Bonds broken per re-solve in a step kept as an unstable burst "
+                         "(time.max_breaks_per_step), at least mechanics.bonds_per_solve.");
+    bb.min = 1;
+    bb.max = 1000;
+    auto& bsep = s.number("mechanics.batch_separation", 4.0,
+                          "With more than one bond per re-solve, the bonds broken together lie at "
+                          "least this many of their mean lengths apart (worst first).");
+    bsep.min = 0;
+    bsep.max = 1e6;
     auto& mb = s.integer("mechanics.max_breaks_per_step", 100000, "Guard against runaway failure.");
     mb.min = 1;
     s.section("mechanics.relaxation", "The damped relaxation solver.");
@@ -382,6 +392,8 @@ Scene from_config(const common::Config& c) {
   s.calibration_strain = c.number("mechanics.calibration_strain");
   s.breaking.bonds_per_solve = static_cast<int>(c.integer("mechanics.bonds_per_solve"));
   s.breaking.max_breaks = c.integer("mechanics.max_breaks_per_step");
+  s.breaking.batch_separation = c.number("mechanics.batch_separation");
+  s.burst_bonds_per_solve = static_cast<int>(c.integer("mechanics.burst_bonds_per_solve"));
   s.relaxation.tolerance = c.number("mechanics.relaxation.tolerance");
   s.relaxation.max_sweeps = c.integer("mechanics.relaxation.max_sweeps");
   s.relaxation.damping = c.number("mechanics.relaxation.damping");

@@ -177,3 +177,58 @@ TEST(DirectSolver, FloatingParticleDoesNotMakeKSingular) {
   EXPECT_TRUE(st.converged);
   EXPECT_TRUE(u.allFinite());
 }
+
+// Batches of breaks (mechanics.bonds_per_solve, batch_separation): one bond per solve by
+// default; with more, the bonds of one batch are the worst over the limit that lie the
+// separation apart (midpoints, in mean bond lengths), so one tip still breaks bond by bond.
+TEST(Breaking, BatchesHoldTheirSeparation) {
+  Packing p = small_packing(13);
+  for (Bond& b : p.bonds) b.eps_c = b.phi_c = 1e-7;  // nearly every bond over the limit
+  auto run = [&](int per_solve, double separation, std::vector<std::vector<int>>& batches) {
+    Model m(p, MechParams{});
+    m.walls.displacement = {1e-3, 1e-3, 2e-3, 2e-3};
+    auto solver = make_direct_solver();
+    Eigen::VectorXd u;
+    std::vector<Event> events;
+    BreakOptions o;
+    o.bonds_per_solve = per_solve;
+    o.batch_separation = separation;
+    o.max_breaks = 40;
+    std::size_t seen = 0;
+    batches.clear();
+    o.after_breaks = [&] {
+      batches.emplace_back();
+      for (; seen < events.size(); ++seen) batches.back().push_back(events[seen].bond);
+    };
+    return equilibrate_and_break(m, *solver, u, 0.0, o, events);
+  };
+  auto midpoint_distance = [&](int a, int b) {
+    const Bond &ba = p.bonds[a], &bb = p.bonds[b];
+    return std::hypot(0.5 * (p.x[ba.i] + p.x[ba.j] - p.x[bb.i] - p.x[bb.j]),
+                      0.5 * (p.y[ba.i] + p.y[ba.j] - p.y[bb.i] - p.y[bb.j]));
+  };
+  std::vector<std::vector<int>> batches;
+  const BreakStats one = run(1, 4.0, batches);
+  EXPECT_TRUE(one.hit_limit);
+  EXPECT_EQ(one.breaks, 40);
+  for (const auto& bt : batches) EXPECT_EQ(bt.size(), 1u);
+
+  const BreakStats sep = run(8, 4.0, batches);
+  EXPECT_GE(sep.breaks, 40);
+  EXPECT_LT(sep.solves, sep.breaks / 2) << "batches of several separated bonds";
+  std::size_t largest = 0;
+  for (const auto& bt : batches) {
+    largest = std::max(largest, bt.size());
+    EXPECT_LE(bt.size(), 8u);
+    for (std::size_t a = 0; a < bt.size(); ++a)
+      for (std::size_t b = a + 1; b < bt.size(); ++b)
+        EXPECT_GE(midpoint_distance(bt[a], bt[b]),
+                  4.0 * 0.5 * (p.bonds[bt[a]].length0 + p.bonds[bt[b]].length0))
+            << "bonds " << bt[a] << " and " << bt[b];
+  }
+  EXPECT_GT(largest, 1u);
+
+  const BreakStats top = run(8, 0.0, batches);  // no separation: the 8 worst, wherever
+  EXPECT_EQ(batches.front().size(), 8u);
+  EXPECT_LE(top.solves, sep.solves);
+}

@@ -162,7 +162,12 @@ struct Event {
 };
 
 struct BreakOptions {
-  int bonds_per_solve = 1;    // the seed's one bond at a time
+  int bonds_per_solve = 1;  // the seed's one bond at a time
+  // With more than one bond per solve, the bonds of one batch lie at least this many of
+  // their mean lengths apart (midpoint to midpoint), worst first: a break unloads and
+  // overloads its neighbours, so two bonds of one tip still break one solve apart, while
+  // bonds at separate tips break in the same solve.
+  double batch_separation = 4.0;
   long max_breaks = 1000000;  // per call, a guard against runaway failure
   // Called after each batch of breaks, before the next solve: loads that depend on the
   // bond states (fluid forces, which pieces are loose) are refreshed here.

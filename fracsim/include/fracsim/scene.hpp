@@ -81,6 +81,7 @@ struct Scene {
   double end_time = 60, time_step = 1, max_time_step = 10;
   double time_growth = 1.5;  // step factor after a step without breaks
   int max_breaks_per_time_step = 50;
+  int burst_bonds_per_solve = 1;  // bonds per re-solve in a kept unstable burst
   bool stop_at_boundary = false;  // end the run when a wet fracture reaches the container
   int coupling_max_iterations = 30;
   double coupling_tolerance = 1e-4, coupling_relaxation = 0.5;
