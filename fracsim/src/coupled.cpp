@@ -516,6 +516,10 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
   const double u_limit = 0.5 * std::min(scene.packing.box.width, scene.packing.box.height);
   // Which particles are broken loose (loose_particles below, refreshed with the fluid forces).
   std::vector<char> loose_cache(m.particles(), 0);
+  // Of the last loose_particles() call: the size of each particle's intact piece, and
+  // whether that piece is the largest (held because it is the largest, not by a tether).
+  std::vector<int> piece_size(m.particles(), 0);
+  std::vector<char> in_largest(m.particles(), 0);
   long loose_count_logged = 0;
   int container_particle = -1;
   std::string displacement_reason;
@@ -540,8 +544,11 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
         "after the {} solve particle {} (at ({:.4g}, {:.4g}) m) moved {:.3g} m, more than half "
         "the domain; it keeps {} intact bond(s) and is {}",
         after, worst, pk.x[worst], pk.y[worst], umax, intact,
-        loose_cache[worst] ? "broken loose (no intact path to held rock, no fluid force)"
-                           : "held by the rock");
+        loose_cache[worst]
+            ? "broken loose (no intact path to held rock, no fluid force)"
+            : fmt::format("held by the rock (a piece of {} particles{})", piece_size[worst],
+                          in_largest[worst] ? ", the largest: held by the walls and contacts"
+                                            : ", tethered"));
     if (step <= smallest)
       throw common::RunError(fmt::format(
           "t = {:.6g} s: {}; the mechanics lost its equilibrium even at the smallest time step "
@@ -587,6 +594,8 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
     held[largest] = 1;
     long count = 0;
     for (int i = 0; i < n; ++i) {
+      piece_size[i] = size[find(i)];
+      in_largest[i] = find(i) == find(largest);
       loose_cache[i] = !held[find(i)];
       count += loose_cache[i];
       if (loose_cache[i] && !loose_tethered[i]) {
