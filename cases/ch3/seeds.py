@@ -123,6 +123,8 @@ def main():
     table = {}
     rows = []
     timed_out = {(name, seed) for name, seed, _, wall in results if wall == "timeout"}
+    # Sequential runs that ended before their second cluster took fluid: no sample.
+    unpumped = {(name, seed) for name, seed, row, _ in results if row and "second_stage" in row}
     for name, seed, row, wall in results:
         dev = None
         if row and "away_deg" in row:
@@ -148,7 +150,9 @@ def main():
     for name, by_seed in table.items():
         vals = [by_seed[s] for s in seeds if by_seed.get(s) is not None]
         cells = [f"{by_seed[s]:.1f}" if by_seed.get(s) is not None
-                 else ("timeout" if (name, s) in timed_out else "-") for s in seeds]
+                 else ("timeout" if (name, s) in timed_out
+                       else "stage 2 not pumped" if (name, s) in unpumped else "-")
+                 for s in seeds]
         med = f"{statistics.median(vals):.1f}" if vals else "-"
         mean = f"{statistics.mean(vals):.1f}" if vals else "-"
         lines.append(f"| {name} | " + " | ".join(cells) + f" | {med} | {mean} |")
@@ -156,7 +160,8 @@ def main():
     with open(os.path.join(a.out, "seeds.md"), "w") as f:
         f.write(text)
     print(text)
-    return 0 if all(r["measure"] is not None for r in rows) else 1
+    return 0 if all(r["measure"] is not None or (r["scene"], r["seed"]) in unpumped
+                    for r in rows) else 1
 
 
 if __name__ == "__main__":

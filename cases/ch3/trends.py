@@ -8,7 +8,8 @@ Per run, by the scene's name:
       to its farthest tip), signed + when the tip moved away from the other cluster; and
       the pair's mean signed deviation.
   two_sequential_*: the horizontal distance from the second fracture's tip to the first
-      cluster (smaller: closer to the first fracture).
+      cluster (smaller: closer to the first fracture); none when the run ended before
+      the second cluster took fluid.
   six_clusters_*: clusters initiated (a fracture of at least 3 broken bonds) and their
       mean length.
 """
@@ -39,6 +40,10 @@ def trends(run):
     elif name.startswith("two_sequential") and len(fr) == 2:
         # Clusters in the scene's order: the first pumped is clusters[0].
         first, second = fr[0], fr[1]
+        taken = s["wellbores"][0]["clusters"][1]["volume_taken_m3"]
+        if taken <= 0:  # the run ended (stop_at_boundary) before the second stage: no sample
+            row["second_stage"] = "never pumped"
+            return row
         row["second_tip_to_first_cluster_m"] = round(
             abs(second["tip_m"][0] - first["source_m"][0]), 2)
         row["length_m"] = [round(f["length_m"], 1) for f in fr]

@@ -272,12 +272,33 @@ TEST(Ch3, HighViscosityInitiatesMoreClustersWithShorterFractures) {
 // 9.2 / 4.7: PASSES by 2.5 m; per packing free is closer in 2, farther in 2, equal in 1.
 // Run alone 2026-12-21 (`--gtest_filter='*FreeTreatment*'`, 1 208 s beside a CI run and
 // another slow test): PASSES, medians 9.24 / 4.66 m, the per-seed values above.
+// Found 2026-12-21, eleventh session: seed 15 ends at t = 69.0 s under both treatments (a
+// kept burst broke bonds at the container near the well's left end, bond 3 at (2.03, 0.28)
+// m; 378 breaks), in the first stage, so its 9.2 / 9.2 m above measured the first stage's
+// pair, not a second fracture. Such a run is now no sample (the median over the other
+// four). Remeasured so (`cases/ch3/seeds.py OUT --seeds 11,12,13,14,15 --scenes
+// two_sequential --jobs 1`, the binary of bbbbe30, whose default path is the ninth
+// session's): fixed / free per seed 11-14, m: 20.8 / 4.7, 2.0 / 2.4, 0.7 / 24.8, 27.5 / 4.3
+// -> medians (upper middle of four) 20.8 / 4.7: PASSES by 14.1 m.
 TEST(Ch3, FreeTreatmentBringsTheSecondSequentialFractureCloser) {
   auto distance = [](const std::string& name, long seed) -> double {
     const RunResult r = run_scene(name, seed);
     const auto& fr = r.summary.at("fractures");
     EXPECT_EQ(fr.size(), 2u) << name;
     if (fr.size() != 2) return NAN;
+    // A run that ended (time.stop_at_boundary) before the second stage began has no second
+    // fracture to measure: no sample (seed 15 ends so at t = 69 s under both treatments).
+    const Scene sc = parse_scene(
+        half_resolution(common::read_file(FRACPIPE_SOURCE_DIR "/cases/ch3/full/" + name + ".yaml")),
+        name + ".yaml");
+    const double second_start = sc.wells.at(0).stages.at(1).start;
+    if (r.end_time < second_start) {
+      std::printf(
+          "%s seed %ld: ended at t = %.1f s (%s), before the second stage (%.0f s): no "
+          "sample\n",
+          name.c_str(), seed, r.end_time, r.stop_reason.c_str(), second_start);
+      return NAN;
+    }
     const double d =
         std::abs(fr[1].at("tip_m")[0].get<double>() - fr[0].at("source_m")[0].get<double>());
     std::printf("%s seed %ld: second tip %.2f m from the first cluster (lengths %.1f, %.1f m)\n",
