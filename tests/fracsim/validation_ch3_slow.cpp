@@ -279,7 +279,8 @@ TEST(Ch3, HighViscosityInitiatesMoreClustersWithShorterFractures) {
 // four). Remeasured so (`cases/ch3/seeds.py OUT --seeds 11,12,13,14,15 --scenes
 // two_sequential --jobs 1`, the binary of bbbbe30, whose default path is the ninth
 // session's): fixed / free per seed 11-14, m: 20.8 / 4.7, 2.0 / 2.4, 0.7 / 24.8, 27.5 / 4.3
-// -> medians (upper middle of four) 20.8 / 4.7: PASSES by 14.1 m.
+// -> medians (upper middle of four) 20.8 / 4.7: PASSES by 14.1 m. Run alone (`--gtest_filter=
+// '*FreeTreatment*'`, 1 056 s beside two other runs): PASSES, medians 20.76 / 4.66 m.
 TEST(Ch3, FreeTreatmentBringsTheSecondSequentialFractureCloser) {
   auto distance = [](const std::string& name, long seed) -> double {
     const RunResult r = run_scene(name, seed);
