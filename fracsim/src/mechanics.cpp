@@ -241,13 +241,12 @@ BreakStats equilibrate_and_break(Model& m, MechanicsSolver& solver, Eigen::Vecto
     const int k = std::max(1, o.bonds_per_solve);
     // Largest first; ties broken by index so the order is deterministic.
     auto worse = [&](int a, int b) { return tau[a] > tau[b] || (tau[a] == tau[b] && a < b); };
-    std::vector<int> order;
-    if (k == 1) {
-      int w = 0;
-      for (int b = 1; b < static_cast<int>(tau.size()); ++b)
-        if (worse(b, w)) w = b;
-      order.push_back(w);
-    } else {
+    int w = 0;  // the worst bond
+    for (int b = 1; b < static_cast<int>(tau.size()); ++b)
+      if (worse(b, w)) w = b;
+    std::vector<int> order{w};
+    if (k > 1 && tau[w] > 1.0) {
+      order.clear();
       // The bonds over the limit, worst first, each kept unless it lies near one already
       // taken for this batch (BreakOptions::batch_separation).
       std::vector<int> over;
@@ -270,9 +269,8 @@ BreakStats equilibrate_and_break(Model& m, MechanicsSolver& solver, Eigen::Vecto
         }
         if (!near) order.push_back(b);
       }
-      if (order.empty()) order.push_back(0);  // none over: tau[0] <= 1 ends the loop below
     }
-    st.max_tau = tau[order[0]];
+    st.max_tau = tau[w];
     if (st.max_tau <= 1.0) break;
     if (st.breaks >= o.max_breaks) {
       st.hit_limit = true;
