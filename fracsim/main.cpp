@@ -1,5 +1,7 @@
 // fracsim: thin main. Parses the command line, calls the library, reports errors
-// (exit 2: invalid input, exit 1: failure while running).
+// (exit 2: invalid input, exit 1: failure while running, 128 + signal: stopped by SIGINT or
+// SIGTERM after writing the steps accepted so far).
+#include <csignal>
 #include <iostream>
 
 #include <spdlog/sinks/sink.h>
@@ -11,6 +13,26 @@
 #include "common/version.hpp"
 #include "fracsim/run.hpp"
 #include "fracsim/scene.hpp"
+
+// SIGINT and SIGTERM (a Slurm time limit sends SIGTERM, then SIGKILL after KillWait): the
+// first asks the run to stop and write what it has (fracsim::request_stop); the handler
+// resets itself, so a second signal ends the process at once.
+extern "C" void on_stop_signal(int sig) {
+  fracsim::request_stop(sig);
+}
+
+void install_stop_handlers() {
+  for (int sig : {SIGINT, SIGTERM}) {
+    struct sigaction current {};
+    sigaction(sig, nullptr, &current);
+    if (current.sa_handler == SIG_IGN) continue;  // an ignored signal stays ignored
+    struct sigaction sa {};
+    sa.sa_handler = on_stop_signal;
+    sigemptyset(&sa.sa_mask);
+    sa.sa_flags = SA_RESETHAND | SA_RESTART;
+    sigaction(sig, &sa, nullptr);
+  }
+}
 
 int main(int argc, char** argv) {
   CLI::App app{"fracsim: 2D dual-lattice DEM hydraulic fracture simulator"};
@@ -53,7 +75,13 @@ int main(int argc, char** argv) {
     spdlog::debug("effective configuration:\n{}", scene.effective);
     fracsim::RunOptions opt;
     opt.quiet = quiet;
-    fracsim::run_to_folder(scene, out_dir, opt);
+    install_stop_handlers();
+    const fracsim::RunResult r = fracsim::run_to_folder(scene, out_dir, opt);
+    // Interrupted: the outputs are written (their stop_reason says so); exit as a process
+    // ended by that signal would, 128 + signal.
+    if (const int sig = fracsim::stop_requested();
+        sig && r.stop_reason.rfind("interrupted", 0) == 0)
+      return 128 + sig;
     return 0;
   } catch (const common::InputError& e) {
     std::cerr << e.what() << "\n";

@@ -702,7 +702,19 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
   FixedPointAccelerator accel(scene.coupling_acceleration, scene.coupling_relaxation);
   double burst_time = -1;  // start of the step last cut for too many breaks, and how often
   int burst_cuts = 0;
+  // The stop reason of an interrupted run (request_stop; the unfinished step rolled back).
+  auto interrupted = [&](int sig) {
+    r.stop_reason = fmt::format(
+        "interrupted by signal {} at t = {:.6g} s of the scene's {:.6g} s (the step under way "
+        "was rolled back; the outputs hold the steps accepted before)",
+        sig, t, scene.end_time);
+    spdlog::warn("{}", r.stop_reason);
+  };
   while (t < scene.end_time * (1 - 1e-12)) {
+    if (const int sig = stop_requested()) {
+      interrupted(sig);
+      break;
+    }
     if (switch_stages(t)) dt = std::min(dt, scene.time_step);  // start a stage gently
     dt = std::min(dt, next_event(t) - t);
     // Flow and mechanics iterated within the step (seed 2.4.5, DESIGN 3.4): the
@@ -843,6 +855,10 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
         }
       }
       for (int it = 0; it < scene.coupling_max_iterations; ++it) {
+        if (stop_requested()) {
+          reject_reason = "interrupted";
+          break;
+        }
         ++passes;
         if (!compliance.empty()) fs.set_stabilization(compliance, p_mech);
         flow_pass(keep_voids.empty() ? nullptr : &keep_voids);
@@ -1038,6 +1054,10 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
       update_apertures(m, u_start, *lat, throat_bond, wet_pores);
       fs.set_pressure(p_start);
       m.f_ext = f_mech;
+      if (const int sig = stop_requested()) {
+        interrupted(sig);
+        break;
+      }
       if (container_particle >= 0) {
         r.stop_reason = fmt::format(
             "a fracture reached the container at ({:.4g}, {:.4g}) m in the step from t = {:.6g} "

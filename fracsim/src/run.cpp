@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -548,6 +549,18 @@ RunResult simulate(const Scene& scene, const RunOptions& opt) {
   }
   j["cracks"] = cracks;
   return r;
+}
+
+namespace {
+std::atomic<int> g_stop_signal{0};
+static_assert(std::atomic<int>::is_always_lock_free, "request_stop runs in a signal handler");
+}  // namespace
+
+void request_stop(int signal) noexcept {
+  g_stop_signal.store(signal, std::memory_order_relaxed);
+}
+int stop_requested() noexcept {
+  return g_stop_signal.load(std::memory_order_relaxed);
 }
 
 RunResult run_to_folder(const Scene& scene, const std::string& out_dir, const RunOptions& opt) {

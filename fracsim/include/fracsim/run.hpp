@@ -95,6 +95,13 @@ struct RunResult {
 
 // Runs the scene in memory (tests use this directly).
 RunResult simulate(const Scene& scene, const RunOptions& opt = {});
+
+// A request to stop (`fracsim run` makes one on SIGINT and SIGTERM, e.g. a Slurm time limit):
+// the coupled loop checks it before each time step and each coupling iteration, rolls back
+// the unfinished step, and ends the run with stop_reason "interrupted by signal N ...", so
+// the outputs hold the steps accepted before. Async-signal-safe (a lock-free atomic).
+void request_stop(int signal) noexcept;
+int stop_requested() noexcept;  // the signal asked for, 0 if none
 // simulate() and write DIR/result.h5, DIR/result.xdmf, DIR/summary.json atomically.
 RunResult run_to_folder(const Scene& scene, const std::string& out_dir, const RunOptions& opt = {});
 
