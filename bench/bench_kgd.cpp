@@ -1,6 +1,7 @@
 // Accuracy vs cost of the coupling knobs on the KGD toughness-dominated scene
 // (cases/verification/kgd_small.yaml: 12 m square, notch a0 = 0.4 m, 0.1 cP at 1e-5 m^3/s):
-// mechanics.bonds_per_solve, flow.coupling.max_iterations / tolerance, time.max_step.
+// mechanics.bonds_per_solve and batch_separation, flow.coupling.max_iterations / tolerance,
+// time.max_step.
 // Error of half-length and pressure against the quasi-static KGD formulas (DESIGN 7) over
 // 2 a0 <= a <= W/8 with the given K_Ic, and against a reference run (tight coupling, 1 s
 // steps) interpolated in time; wall time of simulate().
@@ -118,8 +119,11 @@ int main(int argc, char** argv) {
        ", coupling: {tolerance: 1.0e-6, max_iterations: 100}", "1 s"},
       {"base", "defaults (iqn-ils, fixed stress, tol 1e-4, 30 it), max_step 5 s, bonds_per_solve 1",
        "", "", "5 s"},
-      {"bps4", "bonds_per_solve 4", ", bonds_per_solve: 4", "", "5 s"},
+      {"bps4", "bonds_per_solve 4 (separated by 4 bond lengths, the default)",
+       ", bonds_per_solve: 4", "", "5 s"},
       {"bps16", "bonds_per_solve 16", ", bonds_per_solve: 16", "", "5 s"},
+      {"bps16sep0", "bonds_per_solve 16, batch_separation 0 (the 16 worst, wherever)",
+       ", bonds_per_solve: 16, batch_separation: 0", "", "5 s"},
       {"it5", "coupling max_iterations 5", "", ", coupling: {max_iterations: 5}", "5 s"},
       {"tol1e2", "coupling tolerance 1e-2", "", ", coupling: {tolerance: 1.0e-2}", "5 s"},
       {"aitken", "coupling acceleration aitken (iqn-ils is the default)", "",

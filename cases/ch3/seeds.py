@@ -32,24 +32,26 @@ sys.path.insert(0, HERE)
 from trends import trends  # noqa: E402
 
 
+def add_key(text, path, section, kv):
+    """KEY=VALUE added to the scene's top-level `section: {...}` line; a section that is
+    missing gets a line of its own before `flow: {`."""
+    key, _, value = kv.partition("=")
+    if not key or not value:
+        sys.exit(f"--{section} {kv}: expected KEY=VALUE")
+    text, n = re.subn(rf"(?m)^{section}: \{{", f"{section}: {{{key}: {value}, ", text)
+    if n == 0:
+        text, n = re.subn(r"(?m)^flow: \{", f"{section}: {{{key}: {value}}}\nflow: {{", text)
+    if n != 1:
+        sys.exit(f"{path}: expected one top-level '{section}: {{...}}' or 'flow: {{...}}' line")
+    return text
+
+
 def scene_text(path, scale, seed, flow=(), mechanics=()):
     text = open(path).read()
     for kv in mechanics:
-        key, _, value = kv.partition("=")
-        if not key or not value:
-            sys.exit(f"--mechanics {kv}: expected KEY=VALUE")
-        text, n = re.subn(r"(?m)^mechanics: \{", f"mechanics: {{{key}: {value}, ", text)
-        if n == 0:
-            text, n = re.subn(r"(?m)^flow: \{", f"mechanics: {{{key}: {value}}}\nflow: {{", text)
-        if n != 1:
-            sys.exit(f"{path}: expected one top-level 'mechanics: {{...}}' or 'flow: {{...}}' line")
+        text = add_key(text, path, "mechanics", kv)
     for kv in flow:
-        key, _, value = kv.partition("=")
-        if not key or not value:
-            sys.exit(f"--flow {kv}: expected KEY=VALUE")
-        text, n = re.subn(r"(?m)^flow: \{", f"flow: {{{key}: {value}, ", text)
-        if n != 1:
-            sys.exit(f"{path}: expected one top-level 'flow: {{...}}' line for --flow {kv}")
+        text = add_key(text, path, "flow", kv)
     text = re.sub(r"particles: \{r_min: 0\.4 ft, r_max: 0\.6 ft\}",
                   f"particles: {{r_min: {0.4 * scale:g} ft, r_max: {0.6 * scale:g} ft}}", text)
     text = re.sub(r", 0\.6 ft\]", f", {0.6 * scale:g} ft]", text)  # the well on the bottom row

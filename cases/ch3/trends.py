@@ -12,6 +12,7 @@ Per run, by the scene's name:
       the second cluster took fluid.
   six_clusters_*: clusters initiated (a fracture of at least 3 broken bonds) and their
       mean length.
+An interrupted run (stop_reason "interrupted by signal ...") gives no measure.
 """
 import json
 import math
@@ -32,6 +33,8 @@ def trends(run):
     fr = s["fractures"]
     row = {"run": name, "breaks": s["broken_bonds"], "end_s": round(s["end_time_s"], 1),
            "stop": s.get("stop_reason", "")}
+    if row["stop"].startswith("interrupted"):  # SIGINT/SIGTERM: an incomplete run, no sample
+        return row
     if name.startswith("two_simultaneous") and len(fr) == 2:
         away = [signed_away(fr[k], fr[1 - k]["source_m"][0]) for k in (0, 1)]
         row["away_deg"] = [round(a, 1) for a in away]

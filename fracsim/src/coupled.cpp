@@ -516,10 +516,13 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
   const double u_limit = 0.5 * std::min(scene.packing.box.width, scene.packing.box.height);
   // Which particles are broken loose (loose_particles below, refreshed with the fluid forces).
   std::vector<char> loose_cache(m.particles(), 0);
-  // Of the last loose_particles() call: the size of each particle's intact piece, and
-  // whether that piece is the largest (held because it is the largest, not by a tether).
-  std::vector<int> piece_size(m.particles(), 0);
-  std::vector<char> in_largest(m.particles(), 0);
+  // The pieces the intact bonds join (loose_particles below; a thrown particle's message).
+  auto intact_pieces = [&] {
+    common::DisjointSets pieces(m.particles());
+    for (int b = 0; b < m.bonds(); ++b)
+      if (m.state[b] == BondState::kIntact) pieces.join(pk.bonds[b].i, pk.bonds[b].j);
+    return pieces;
+  };
   long loose_count_logged = 0;
   int container_particle = -1;
   std::string displacement_reason;
@@ -540,15 +543,21 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
     for (int b = 0; b < m.bonds(); ++b)
       if (m.state[b] == BondState::kIntact && (pk.bonds[b].i == worst || pk.bonds[b].j == worst))
         ++intact;
+    // The thrown particle's piece: its size, and whether it is the largest (held as such).
+    common::DisjointSets pieces = intact_pieces();
+    std::vector<int> size(m.particles(), 0);
+    for (int i = 0; i < m.particles(); ++i) ++size[pieces.find(i)];
+    const int piece = pieces.find(worst);
+    const bool largest = *std::max_element(size.begin(), size.end()) == size[piece];
     const std::string what = fmt::format(
         "after the {} solve particle {} (at ({:.4g}, {:.4g}) m) moved {:.3g} m, more than half "
         "the domain; it keeps {} intact bond(s) and is {}",
         after, worst, pk.x[worst], pk.y[worst], umax, intact,
         loose_cache[worst]
             ? "broken loose (no intact path to held rock, no fluid force)"
-            : fmt::format("held by the rock (a piece of {} particles{})", piece_size[worst],
-                          in_largest[worst] ? ", the largest: held by the walls and contacts"
-                                            : ", tethered"));
+            : fmt::format(
+                  "held by the rock (a piece of {} particles{})", size[piece],
+                  largest ? ", the largest: held by the walls and contacts" : ", tethered"));
     if (step <= smallest)
       throw common::RunError(fmt::format(
           "t = {:.6g} s: {}; the mechanics lost its equilibrium even at the smallest time step "
@@ -579,9 +588,7 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
   std::vector<char> loose_tethered(m.particles(), 0);
   auto loose_particles = [&]() -> const std::vector<char>& {
     const int n = m.particles();
-    common::DisjointSets pieces(n);
-    for (int b = 0; b < m.bonds(); ++b)
-      if (m.state[b] == BondState::kIntact) pieces.join(pk.bonds[b].i, pk.bonds[b].j);
+    common::DisjointSets pieces = intact_pieces();
     auto find = [&](int i) { return pieces.find(i); };
     std::vector<int> size(n, 0);
     std::vector<char> held(n, 0);
@@ -594,8 +601,6 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
     held[largest] = 1;
     long count = 0;
     for (int i = 0; i < n; ++i) {
-      piece_size[i] = size[find(i)];
-      in_largest[i] = find(i) == find(largest);
       loose_cache[i] = !held[find(i)];
       count += loose_cache[i];
       if (loose_cache[i] && !loose_tethered[i]) {

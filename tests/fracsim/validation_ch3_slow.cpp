@@ -287,17 +287,16 @@ TEST(Ch3, FreeTreatmentBringsTheSecondSequentialFractureCloser) {
     const auto& fr = r.summary.at("fractures");
     EXPECT_EQ(fr.size(), 2u) << name;
     if (fr.size() != 2) return NAN;
-    // A run that ended (time.stop_at_boundary) before the second stage began has no second
-    // fracture to measure: no sample (seed 15 ends so at t = 69 s under both treatments).
-    const Scene sc = parse_scene(
-        half_resolution(common::read_file(FRACPIPE_SOURCE_DIR "/cases/ch3/full/" + name + ".yaml")),
-        name + ".yaml");
-    const double second_start = sc.wells.at(0).stages.at(1).start;
-    if (r.end_time < second_start) {
+    // A run that ended (time.stop_at_boundary) before its second cluster took fluid has no
+    // second fracture to measure: no sample (seed 15 ends so at t = 69 s under both
+    // treatments). The same rule as cases/ch3/trends.py.
+    const double taken =
+        r.summary.at("wellbores")[0].at("clusters")[1].at("volume_taken_m3").get<double>();
+    if (!(taken > 0)) {
       std::printf(
-          "%s seed %ld: ended at t = %.1f s (%s), before the second stage (%.0f s): no "
-          "sample\n",
-          name.c_str(), seed, r.end_time, r.stop_reason.c_str(), second_start);
+          "%s seed %ld: ended at t = %.1f s (%s), before the second cluster took fluid: "
+          "no sample\n",
+          name.c_str(), seed, r.end_time, r.stop_reason.c_str());
       return NAN;
     }
     const double d =
