@@ -707,6 +707,14 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
   FixedPointAccelerator accel(scene.coupling_acceleration, scene.coupling_relaxation);
   double burst_time = -1;  // start of the step last cut for too many breaks, and how often
   int burst_cuts = 0;
+  // The pressure the accepted displacements balance, where the step before ended unconverged
+  // (empty otherwise: a converged step's closing pressure is within the coupling tolerance of
+  // it). Such a step ends at its best iterate, whose closing flow solve answered with a
+  // pressure up to tens of percent away; started from that pressure, the next step's first
+  // mechanics solve moved the rock as no iterate had (measured: the 4 m crushing block with
+  // mechanics.burst_bonds_per_solve 16, at t = 0.2675 s: 134 wet throats closed to 44, the
+  // fluid squeezed to 1.6e5 MPa, a disc thrown 5 m at every cut down to the smallest step).
+  std::vector<double> p_mech_carry;
   // The stop reason of an interrupted run (request_stop; the unfinished step rolled back).
   auto interrupted = [&](int sig) {
     r.stop_reason = fmt::format(
@@ -748,7 +756,7 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
     bool rejected = false, burst_step = false;
     int burst_wall_bond = -1;  // a bond at a wall no well touches, broken in a kept burst
     std::string reject_reason;
-    std::vector<double> p_mech = p_start;
+    std::vector<double> p_mech = p_mech_carry.empty() ? p_start : p_mech_carry;
     StepStats ss;
     BreakStats bs;
     int passes = 0, unconverged = 0;
@@ -1077,6 +1085,10 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
                    dt);
       continue;
     }
+    if (unconverged > 0)
+      p_mech_carry = p_mech;
+    else
+      p_mech_carry.clear();
     const double vf_solved = lat->total_fracture_volume();
     wet = update_apertures(m, u, *lat, throat_bond, wet_pores);
     // The balance of the accepted state: the fracture volume its displacements hold, which
