@@ -964,7 +964,13 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
         if (burst_step)
           bo.bonds_per_solve = std::max(bo.bonds_per_solve, scene.burst_bonds_per_solve);
         bo.after_breaks = [&] { apply_fluid_forces(p_mech); };  // a piece may be loose now
+        bo.should_stop = [] { return stop_requested() != 0; };
         bs = equilibrate_and_break(m, solver, u, t + dt, bo, r.events);
+        if (bs.stopped) {
+          rejected = true;
+          reject_reason = "interrupted";
+          break;
+        }
         if (check_displacements(t + dt, dt, min_dt, "breaking")) {
           rejected = true;
           reject_reason = displacement_reason;

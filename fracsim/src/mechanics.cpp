@@ -276,6 +276,10 @@ BreakStats equilibrate_and_break(Model& m, MechanicsSolver& solver, Eigen::Vecto
       st.hit_limit = true;
       break;
     }
+    if (o.should_stop && o.should_stop()) {
+      st.stopped = true;
+      break;
+    }
     for (int b : order) {
       if (tau[b] <= 1.0) break;
       const Bond& bd = p.bonds[b];

@@ -209,6 +209,40 @@ TEST(Injection, UnstableBurstAtTheContainerEndsTheRun) {
   }
 }
 
+// The same crushing burst without time.stop_at_boundary, broken in batches of 16 separated
+// bonds per re-solve (mechanics.burst_bonds_per_solve): a step that ends unconverged hands
+// the next one displacements that balance its best iterate's pressure, not the closing flow
+// solve's. Before the next step started its mechanics from that balancing pressure (2cc0fc6)
+// this run failed at t = 0.2675 s: the closing pressure closed the crack from 134 wet throats
+// to 44, squeezed the fluid to 1.6e5 MPa and threw a disc 5.05 m at every cut down to 1e-9 s.
+// Measured after the change (`fracsim run`, 2026-12-21): to 0.3 s, 1 308 breaks, 11 bursts
+// kept, 154 unconverged rounds, largest step balance error 1.7e-13.
+TEST(Injection, BurstBatchesAfterUnconvergedStepsStayFinite) {
+  const std::string text =
+      kgd_small_with({{"seed: 3", "seed: 6"},
+                      {"width: 12 m", "width: 4 m"},
+                      {"center: [6 m, 6 m]", "center: [2 m, 6 m]"},
+                      {"at: [6 m, 6 m]", "at: [2 m, 6 m]"},
+                      {"viscosity: 0.1 cP", "viscosity: 1000 cP"},
+                      {"rate: 1.0e-5 m^3/s", "rate: 0.026 m^3/s"},
+                      {"mechanics: {calibrate_poisson: false}",
+                       "mechanics: {calibrate_poisson: false, burst_bonds_per_solve: 16}"},
+                      {"time: {end: 200 s, step: 1 s, max_step: 5 s}",
+                       "time: {end: 0.3 s, step: 0.001 s, max_step: 0.005 s, "
+                       "max_breaks_per_step: 5, stop_at_boundary: false}"}});
+  Scene s = parse_scene(text, "kgd_small.yaml (burst, 4 m wide, batches of 16)");
+  RunOptions o;
+  o.cache_dir = "-";
+  o.quiet = true;
+  const RunResult r = simulate(s, o);
+  EXPECT_NEAR(r.end_time, 0.3, 1e-9) << r.stop_reason;
+  EXPECT_GE(r.unstable_bursts, 1);
+  EXPECT_GE(r.coupling_unconverged, 1);  // the case this test is about
+  EXPECT_LE(r.max_mass_balance_error, 1e-8);
+  for (double v : r.wellbores.at(0).pressure) ASSERT_TRUE(std::isfinite(v));
+  for (double v : r.pore_pressure) ASSERT_TRUE(std::isfinite(v));
+}
+
 // domain.intact_margin: the walls stand for the intact far field, so the burst above, run
 // on with a 0.5 m margin (2.5 mean diameters), breaks no bond of a particle whose edge lies
 // within 0.5 m of a wall (checked here from the geometry, not from the bonds' strengths),

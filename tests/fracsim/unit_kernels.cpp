@@ -232,3 +232,28 @@ TEST(Breaking, BatchesHoldTheirSeparation) {
   EXPECT_EQ(batches.front().size(), 8u);
   EXPECT_LE(top.solves, sep.solves);
 }
+
+// BreakOptions::should_stop (a signal to stop the run) ends the breaking before the next
+// batch: the breaks so far are reported and kept, no more follow.
+TEST(Breaking, StopsBeforeTheNextBatchWhenAsked) {
+  Packing p = small_packing(13);
+  for (Bond& b : p.bonds) b.eps_c = b.phi_c = 1e-7;  // nearly every bond over the limit
+  Model m(p, MechParams{});
+  m.walls.displacement = {1e-3, 1e-3, 2e-3, 2e-3};
+  auto solver = make_direct_solver();
+  Eigen::VectorXd u;
+  std::vector<Event> events;
+  BreakOptions o;
+  o.max_breaks = 40;
+  int asked = 0;
+  o.should_stop = [&] { return ++asked > 5; };
+  const BreakStats st = equilibrate_and_break(m, *solver, u, 0.0, o, events);
+  EXPECT_TRUE(st.stopped);
+  EXPECT_FALSE(st.hit_limit);
+  EXPECT_EQ(st.breaks, 5);
+  EXPECT_EQ(events.size(), 5u);
+  EXPECT_EQ(asked, 6);
+  long broken = 0;
+  for (BondState s : m.state) broken += s == BondState::kBroken;
+  EXPECT_EQ(broken, 5);
+}

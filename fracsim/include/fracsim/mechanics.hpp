@@ -172,12 +172,17 @@ struct BreakOptions {
   // Called after each batch of breaks, before the next solve: loads that depend on the
   // bond states (fluid forces, which pieces are loose) are refreshed here.
   std::function<void()> after_breaks;
+  // Asked before each batch: true stops the call there (BreakStats::stopped), its breaks so
+  // far kept, for the caller to roll back (a signal to stop the run: a kept burst's round
+  // of 51 breaks took about 40 s at full resolution, each break a re-solve).
+  std::function<bool()> should_stop;
 };
 struct BreakStats {
   long breaks = 0, solves = 0;
   double max_tau = 0;  // largest failure index left at exit (<= 1 when done)
   SolveStats last;
   bool hit_limit = false;
+  bool stopped = false;  // BreakOptions::should_stop said so
 };
 
 // Equilibrate, break the worst bond(s) above tau = 1, re-solve, until none exceeds
