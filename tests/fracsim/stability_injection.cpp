@@ -43,6 +43,34 @@ std::string kgd_small_with(const std::vector<std::pair<std::string, std::string>
   }
   return text;
 }
+
+// The scene quietly, without the packing cache.
+RunResult run_quiet(const std::string& text, const std::string& name) {
+  Scene s = parse_scene(text, name);
+  RunOptions o;
+  o.cache_dir = "-";
+  o.quiet = true;
+  return simulate(s, o);
+}
+
+// The viscous notch's burst in a block 4 m wide, the notch 1.6 m from each side wall (packing
+// seed 6), to t = 0.3 s with at most 5 breaks per step; `domain_more` and `mechanics_more`
+// are added to the `domain:` and `mechanics:` maps, `time_more` to `time:`.
+std::string crushing_block(const std::string& domain_more, const std::string& mechanics_more,
+                           const std::string& time_more) {
+  return kgd_small_with(
+      {{"seed: 3", "seed: 6"},
+       {"width: 12 m", "width: 4 m" + domain_more},
+       {"center: [6 m, 6 m]", "center: [2 m, 6 m]"},
+       {"at: [6 m, 6 m]", "at: [2 m, 6 m]"},
+       {"viscosity: 0.1 cP", "viscosity: 1000 cP"},
+       {"rate: 1.0e-5 m^3/s", "rate: 0.026 m^3/s"},
+       {"mechanics: {calibrate_poisson: false}",
+        "mechanics: {calibrate_poisson: false" + mechanics_more + "}"},
+       {"time: {end: 200 s, step: 1 s, max_step: 5 s}",
+        "time: {end: 0.3 s, step: 0.001 s, max_step: 0.005 s, max_breaks_per_step: 5" + time_more +
+            "}"}});
+}
 }  // namespace
 
 TEST(Injection, BreaksDownConservesFluidAndStaysFinite) {
@@ -91,11 +119,7 @@ TEST(Injection, ViscosityDominatedNotchRunsToTheEnd) {
                       {"rate: 1.0e-5 m^3/s", "rate: 0.026 m^3/s"},
                       {"time: {end: 200 s, step: 1 s, max_step: 5 s}",
                        "time: {end: 0.12 s, step: 0.001 s, max_step: 0.005 s}"}});
-  Scene s = parse_scene(text, "kgd_small.yaml (viscous)");
-  RunOptions o;
-  o.cache_dir = "-";
-  o.quiet = true;
-  const RunResult r = simulate(s, o);
+  const RunResult r = run_quiet(text, "kgd_small.yaml (viscous)");
   EXPECT_NEAR(r.end_time, 0.12, 1e-9);
   EXPECT_GT(r.events.size(), 20u);  // the notch grew
   ASSERT_EQ(r.wellbores.size(), 1u);
@@ -122,11 +146,7 @@ TEST(Injection, FilledNotchStartsAtItsFluidPressure) {
                       {"time: {end: 200 s, step: 1 s, max_step: 5 s}",
                        "time: {end: 1 s, step: 0.1 s, max_step: 0.1 s}\n"
                        "stress: {s_hmin: 5 MPa, s_hmax: 5 MPa}"}});
-  Scene s = parse_scene(text, "kgd_small.yaml (filled)");
-  RunOptions o;
-  o.cache_dir = "-";
-  o.quiet = true;
-  const RunResult r = simulate(s, o);
+  const RunResult r = run_quiet(text, "kgd_small.yaml (filled)");
   ASSERT_EQ(r.wellbores.size(), 1u);
   const std::vector<double>& p = r.wellbores[0].pressure;
   ASSERT_EQ(p.size(), 10u);
@@ -151,11 +171,7 @@ TEST(Injection, UnstableBurstIsKeptInsteadOfCrawling) {
        {"rate: 1.0e-5 m^3/s", "rate: 0.026 m^3/s"},
        {"time: {end: 200 s, step: 1 s, max_step: 5 s}",
         "time: {end: 0.12 s, step: 0.001 s, max_step: 0.005 s, max_breaks_per_step: 5}"}});
-  Scene s = parse_scene(text, "kgd_small.yaml (burst)");
-  RunOptions o;
-  o.cache_dir = "-";
-  o.quiet = true;
-  const RunResult r = simulate(s, o);
+  const RunResult r = run_quiet(text, "kgd_small.yaml (burst)");
   EXPECT_NEAR(r.end_time, 0.12, 1e-9);
   EXPECT_GE(r.unstable_bursts, 1);
   EXPECT_LT(r.flow_steps, 200);  // 103 measured; crawling at 1e-9 s steps would not end
@@ -175,22 +191,9 @@ TEST(Injection, UnstableBurstIsKeptInsteadOfCrawling) {
 // same burst to the wall and the run stops by the wet-fracture rule instead.
 TEST(Injection, UnstableBurstAtTheContainerEndsTheRun) {
   auto run = [](bool stop) {
-    const std::string text =
-        kgd_small_with({{"seed: 3", "seed: 6"},
-                        {"width: 12 m", "width: 4 m"},
-                        {"center: [6 m, 6 m]", "center: [2 m, 6 m]"},
-                        {"at: [6 m, 6 m]", "at: [2 m, 6 m]"},
-                        {"viscosity: 0.1 cP", "viscosity: 1000 cP"},
-                        {"rate: 1.0e-5 m^3/s", "rate: 0.026 m^3/s"},
-                        {"time: {end: 200 s, step: 1 s, max_step: 5 s}",
-                         std::string("time: {end: 0.3 s, step: 0.001 s, max_step: 0.005 s, "
-                                     "max_breaks_per_step: 5, stop_at_boundary: ") +
-                             (stop ? "true}" : "false}")}});
-    Scene s = parse_scene(text, "kgd_small.yaml (burst, 4 m wide)");
-    RunOptions o;
-    o.cache_dir = "-";
-    o.quiet = true;
-    return simulate(s, o);
+    return run_quiet(
+        crushing_block("", "", std::string(", stop_at_boundary: ") + (stop ? "true" : "false")),
+        "kgd_small.yaml (burst, 4 m wide)");
   };
   const RunResult stopped = run(true), on = run(false);
   EXPECT_GE(stopped.unstable_bursts, 1);
@@ -218,23 +221,9 @@ TEST(Injection, UnstableBurstAtTheContainerEndsTheRun) {
 // Measured after the change (`fracsim run`, 2026-12-21): to 0.3 s, 1 308 breaks, 11 bursts
 // kept, 154 unconverged rounds, largest step balance error 1.7e-13.
 TEST(Injection, BurstBatchesAfterUnconvergedStepsStayFinite) {
-  const std::string text =
-      kgd_small_with({{"seed: 3", "seed: 6"},
-                      {"width: 12 m", "width: 4 m"},
-                      {"center: [6 m, 6 m]", "center: [2 m, 6 m]"},
-                      {"at: [6 m, 6 m]", "at: [2 m, 6 m]"},
-                      {"viscosity: 0.1 cP", "viscosity: 1000 cP"},
-                      {"rate: 1.0e-5 m^3/s", "rate: 0.026 m^3/s"},
-                      {"mechanics: {calibrate_poisson: false}",
-                       "mechanics: {calibrate_poisson: false, burst_bonds_per_solve: 16}"},
-                      {"time: {end: 200 s, step: 1 s, max_step: 5 s}",
-                       "time: {end: 0.3 s, step: 0.001 s, max_step: 0.005 s, "
-                       "max_breaks_per_step: 5, stop_at_boundary: false}"}});
-  Scene s = parse_scene(text, "kgd_small.yaml (burst, 4 m wide, batches of 16)");
-  RunOptions o;
-  o.cache_dir = "-";
-  o.quiet = true;
-  const RunResult r = simulate(s, o);
+  const RunResult r =
+      run_quiet(crushing_block("", ", burst_bonds_per_solve: 16", ", stop_at_boundary: false"),
+                "kgd_small.yaml (burst, 4 m wide, batches of 16)");
   EXPECT_NEAR(r.end_time, 0.3, 1e-9) << r.stop_reason;
   EXPECT_GE(r.unstable_bursts, 1);
   EXPECT_GE(r.coupling_unconverged, 1);  // the case this test is about
@@ -251,20 +240,10 @@ TEST(Injection, BurstBatchesAfterUnconvergedStepsStayFinite) {
 // such a particle; with it 0 of 79, 73 breaks. With the fixed-stress coupling (2026-12-21):
 // without the margin 150 of 413 (407 breaks and the 6 cut notch bonds); with it 76 breaks.
 TEST(Injection, IntactMarginKeepsTheWallsWhole) {
-  const std::string text = kgd_small_with({{"seed: 3", "seed: 6"},
-                                           {"width: 12 m", "width: 4 m, intact_margin: 0.5 m"},
-                                           {"center: [6 m, 6 m]", "center: [2 m, 6 m]"},
-                                           {"at: [6 m, 6 m]", "at: [2 m, 6 m]"},
-                                           {"viscosity: 0.1 cP", "viscosity: 1000 cP"},
-                                           {"rate: 1.0e-5 m^3/s", "rate: 0.026 m^3/s"},
-                                           {"time: {end: 200 s, step: 1 s, max_step: 5 s}",
-                                            "time: {end: 0.3 s, step: 0.001 s, max_step: 0.005 s, "
-                                            "max_breaks_per_step: 5}"}});
-  const Scene s = parse_scene(text, "kgd_small.yaml (burst, 4 m wide, intact margin)");
-  RunOptions o;
-  o.cache_dir = "-";
-  o.quiet = true;
-  const RunResult r = simulate(s, o);
+  const std::string text = crushing_block(", intact_margin: 0.5 m", "", "");
+  const std::string name = "kgd_small.yaml (burst, 4 m wide, intact margin)";
+  const Scene s = parse_scene(text, name);
+  const RunResult r = run_quiet(text, name);
   EXPECT_NEAR(r.end_time, 0.3, 1e-9);
   EXPECT_GT(r.events.size(), 0u);
   EXPECT_GT(r.intact_margin_bonds, 0);
@@ -294,13 +273,7 @@ TEST(Injection, IntactMarginKeepsTheWallsWhole) {
 // 1e-4), in fewer coupling passes over the run; and the viscous burst scene above stays
 // finite and conserving with it.
 TEST(Injection, FixedStressCouplingKeepsTheFixedPoint) {
-  auto run = [](const std::string& text, const char* name) {
-    Scene s = parse_scene(text, name);
-    RunOptions o;
-    o.cache_dir = "-";
-    o.quiet = true;
-    return simulate(s, o);
-  };
+  const auto run = run_quiet;
   const RunResult plain =
       run(kgd_small_with({{"flow: {", "flow: {coupling: {fixed_stress: false}, "}}),
           "kgd_small.yaml (plain coupling)");
