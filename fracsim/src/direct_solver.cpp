@@ -46,7 +46,7 @@ class DirectSolver final : public MechanicsSolver {
     SolveStats st;
     if (u.size() != m.dofs()) u = Eigen::VectorXd::Zero(m.dofs());
     const bool fresh = !L_ || model_ != &m || n_ != m.dofs() || beam_E_ != m.params().beam_E ||
-                       shear_ratio_ != m.params().shear_ratio || tethers_ != m.tethers.size() ||
+                       shear_ratio_ != m.params().shear_ratio ||
                        (opt_.refactor_every > 0 && updates_since_factor_ >= opt_.refactor_every);
     if (fresh) {
       initial_active_sets(m, u);
@@ -58,6 +58,26 @@ class DirectSolver final : public MechanicsSolver {
       // spring in the same pass (predicted from the last solution) instead of discovering
       // it one solve later.
       std::vector<Column> down, up;
+      // Tethers (loose pieces) are appended, and dropped from the end when a step is rolled
+      // back: those past the common start leave the factor and the new ones join it, a
+      // diagonal entry each. (A fresh factorisation for each change cost 69 of the 70 taken
+      // in the 10 303-disc sequential scene, free treatment, packing seed 13.)
+      std::size_t same = 0;
+      while (same < tethers_in_.size() && same < m.tethers.size() &&
+             tethers_in_[same].dof == m.tethers[same].dof &&
+             tethers_in_[same].stiffness == m.tethers[same].stiffness)
+        ++same;
+      for (std::size_t k = same; k < tethers_in_.size(); ++k) {
+        Column col;
+        col.add(tethers_in_[k].dof, std::sqrt(tethers_in_[k].stiffness));
+        down.push_back(col);
+      }
+      for (std::size_t k = same; k < m.tethers.size(); ++k) {
+        Column col;
+        col.add(m.tethers[k].dof, std::sqrt(m.tethers[k].stiffness));
+        up.push_back(col);
+      }
+      tethers_in_ = m.tethers;
       for (int b = 0; b < m.bonds(); ++b) {
         // A bond restored by a rejected (rolled back) time step comes back as an update.
         if (!beam_in_[b] && m.state[b] == BondState::kIntact) {
@@ -260,7 +280,7 @@ class DirectSolver final : public MechanicsSolver {
     n_ = m.dofs();
     beam_E_ = m.params().beam_E;
     shear_ratio_ = m.params().shear_ratio;
-    tethers_ = m.tethers.size();
+    tethers_in_ = m.tethers;
     beam_in_.assign(m.bonds(), 0);
     contact_in_.assign(m.bonds(), 0);
     for (int b = 0; b < m.bonds(); ++b) {
@@ -460,7 +480,7 @@ class DirectSolver final : public MechanicsSolver {
   const Model* model_ = nullptr;
   int n_ = 0;
   double beam_E_ = 0, shear_ratio_ = 0;
-  std::size_t tethers_ = 0;
+  std::vector<Tether> tethers_in_;  // the tethers in the factor
   long updates_since_factor_ = 0;
   std::vector<int> pinv_;
   std::vector<char> beam_in_, contact_in_;
