@@ -204,7 +204,8 @@ TEST(Injection, UnstableBurstAtTheContainerEndsTheRun) {
   EXPECT_NEAR(on.end_time, 0.3, 1e-9);
   // Threshold: half the breaks of the run that goes on (measured 72 against 992; remeasured
   // 2026-12-20 with `fracsim run`: 72 at t = 0.154 s against 558 to 0.3 s; 2026-12-21 with the
-  // fixed-stress coupling: 80 against 407).
+  // fixed-stress coupling: 80 against 407; twelfth session, after 2cc0fc6 and the tether updates:
+  // 72 at t = 0.155 s against 507 to 0.3 s).
   EXPECT_LT(2 * stopped.events.size(), on.events.size());
   for (const RunResult* r : {&stopped, &on}) {
     EXPECT_LE(r->max_mass_balance_error, 1e-8);
@@ -219,7 +220,9 @@ TEST(Injection, UnstableBurstAtTheContainerEndsTheRun) {
 // this run failed at t = 0.2675 s: the closing pressure closed the crack from 134 wet throats
 // to 44, squeezed the fluid to 1.6e5 MPa and threw a disc 5.05 m at every cut down to 1e-9 s.
 // Measured after the change (`fracsim run`, 2026-12-21): to 0.3 s, 1 308 breaks, 11 bursts
-// kept, 154 unconverged rounds, largest step balance error 1.7e-13.
+// kept, 154 unconverged rounds, largest step balance error 1.7e-13; after tethers joined the
+// factor as updates (round-off changes, another path): 509 breaks (one bond per solve: 507),
+// 6 bursts kept, 85 unconverged rounds, balance 1.3e-13.
 TEST(Injection, BurstBatchesAfterUnconvergedStepsStayFinite) {
   const RunResult r =
       run_quiet(crushing_block("", ", burst_bonds_per_solve: 16", ", stop_at_boundary: false"),
