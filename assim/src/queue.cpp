@@ -169,6 +169,7 @@ class LocalQueue : public Queue {
                 std::vector<JobOutcome>& out, const std::string& why);
 
   QueueOptions options_;
+  Clock::time_point run_start_;  // of the current run()
 };
 
 bool LocalQueue::start(const Job& job, JobOutcome& out, std::vector<Running>& running,
@@ -198,6 +199,7 @@ bool LocalQueue::start(const Job& job, JobOutcome& out, std::vector<Running>& ru
   Running r;
   r.job = i;
   r.start = Clock::now();
+  out.started_s = std::chrono::duration<double>(r.start - run_start_).count();
   try {
     r.pid = common::spawn_program(job.argv, so);
   } catch (const common::RunError& e) {
@@ -241,6 +243,7 @@ void LocalQueue::stop_all(std::vector<Running>& running, const std::vector<Job>&
 
 std::vector<JobOutcome> LocalQueue::run(const std::vector<Job>& jobs) {
   validate_jobs(jobs);
+  run_start_ = Clock::now();
   std::vector<JobOutcome> out(jobs.size());
   for (std::size_t i = 0; i < jobs.size(); ++i) {
     out[i].name = jobs[i].name;

@@ -7,10 +7,14 @@
 // a change in the machine's load hits both, and the fastest run of each counts.
 //
 // Two assertions, for two different things:
-//  - occupancy: the fraction of width x wall time during which the pool had a job
-//    process alive (sum of the outcomes' spawn-to-reap seconds / (width x wall of run())).
-//    What is missing is the queue's own overhead (workdir and log, spawn, reap, polling):
-//    >= 0.9.
+//  - occupancy: the fraction of width x T during which the pool had a job process alive,
+//    T the time from run()'s start to the last job's start (the outcomes' spawn-to-reap
+//    intervals, cut at T). Until then every slot has a job to run, so what is missing is the
+//    queue's own overhead (workdir and log, spawn, reap, polling): >= 0.9. After T a slot
+//    idles while the last jobs run, by as much as the jobs' times scatter on the loaded
+//    machine: that tail is printed with the whole run's occupancy, not asserted (measured
+//    in CI, 2026-12-21, ctest -j2: 0.861 over the whole width-2 run, which failed the
+//    floor when it counted the tail).
 //  - parallel efficiency: the goal is >= 90 % (DESIGN 7, issue 5) and the measured value
 //    is recorded in the docs; the assertion is a lenient floor of 0.6 because this test
 //    runs on a 2-core machine shared with other developers' builds and tests. A value
@@ -60,6 +64,7 @@ double children_cpu_s() {
 
 struct PoolRun {
   double wall = 0, occupancy = 0, cpu = 0;
+  double whole = 0;  // occupancy over the whole run, the tail included
 };
 
 class Throughput : public ::testing::Test {
@@ -96,12 +101,18 @@ class Throughput : public ::testing::Test {
     PoolRun r;
     r.wall = now_s() - t0;
     r.cpu = children_cpu_s() - cpu0;
-    double busy = 0;
+    double busy = 0, last_start = 0;
     for (const auto& o : out) {
       EXPECT_TRUE(o.ok) << o.message;
+      EXPECT_GE(o.started_s, 0) << o.name;
       busy += o.seconds;
+      last_start = std::max(last_start, o.started_s);
     }
-    r.occupancy = busy / (width * r.wall);
+    r.whole = busy / (width * r.wall);
+    double busy_before = 0;  // of the spawn-to-reap intervals, the part before last_start
+    for (const auto& o : out)
+      busy_before += std::max(0.0, std::min(o.started_s + o.seconds, last_start) - o.started_s);
+    r.occupancy = last_start > 0 ? busy_before / (width * last_start) : 1.0;
     return r;
   }
 
@@ -122,8 +133,10 @@ TEST_F(Throughput, LocalPoolWidthOneVersusTwo) {
   for (int round = 0; round < kRounds; ++round) {
     for (int width : {1, 2}) {
       const PoolRun r = run(width, n, round);
-      std::printf("round %d width %d: wall %.3f s, occupancy %.3f, children CPU %.3f s\n", round,
-                  width, r.wall, r.occupancy, r.cpu);
+      std::printf(
+          "round %d width %d: wall %.3f s, occupancy %.3f until the last start (%.3f over the "
+          "whole run), children CPU %.3f s\n",
+          round, width, r.wall, r.occupancy, r.whole, r.cpu);
       PoolRun& best = width == 1 ? best1 : best2;
       if (r.wall < best.wall) best = r;
     }
@@ -134,8 +147,10 @@ TEST_F(Throughput, LocalPoolWidthOneVersusTwo) {
               assim::hardware_cores());
   std::printf("width 1: %.3f s; width 2: %.3f s; speed-up %.3f; parallel efficiency %.1f %%\n",
               best1.wall, best2.wall, best1.wall / best2.wall, 100 * efficiency);
-  std::printf("occupancy (queue overhead): width 1 %.3f, width 2 %.3f\n", best1.occupancy,
-              best2.occupancy);
+  std::printf(
+      "occupancy until the last start (queue overhead): width 1 %.3f, width 2 %.3f; over the "
+      "whole run: %.3f, %.3f\n",
+      best1.occupancy, best2.occupancy, best1.whole, best2.whole);
   std::printf(
       "CPU the jobs got per core of the pool: width 1 %.3f, width 2 %.3f "
       "(below 1: other processes took the cores)\n",

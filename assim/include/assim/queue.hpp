@@ -42,6 +42,9 @@ struct JobOutcome {
   std::string log;
   std::string message;     // why it failed, when it did (names the log)
   bool timed_out = false;  // added: the last attempt was stopped at timeout_s
+  // Added (local queue): when the last attempt started, in seconds after run() began; -1
+  // when it never did.
+  double started_s = -1;
 };
 
 struct QueueOptions {
