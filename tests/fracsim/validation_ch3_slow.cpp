@@ -207,6 +207,11 @@ TEST(Ch3, TwoSimultaneousFracturesDeviateMoreAtLowAnisotropyAndCloseSpacing) {
 // the median count at least as large (and above one), the median mean length shorter.
 // Run alone 2026-12-21 (`--gtest_filter='*HighViscosity*'`, 780 s beside a CI run): PASSES,
 // with the per-seed values above.
+// Twelfth session (the binary of 6fd4b14: the carried pressure and the tether updates;
+// `ctest -L slow -R HighViscosity -V`, 965 s beside a full-resolution run): 10 cP / 800 cP
+// per seed 11-15, clusters / mean length (m): 4 / 13.5 and 3 / 15.8, 2 / 24.5 and 2 / 23.4,
+// 1 / 45.2 and 3 / 12.2, 3 / 20.7 and 2 / 17.9, 3 / 16.4 and 3 / 16.4 -> medians 3 / 20.7
+// and 3 / 16.4 m: PASSES.
 TEST(Ch3, HighViscosityInitiatesMoreClustersWithShorterFractures) {
   auto count = [](const std::string& name, long seed) {
     const RunResult r = run_scene(name, seed);
@@ -281,6 +286,10 @@ TEST(Ch3, HighViscosityInitiatesMoreClustersWithShorterFractures) {
 // session's): fixed / free per seed 11-14, m: 20.8 / 4.7, 2.0 / 2.4, 0.7 / 24.8, 27.5 / 4.3
 // -> medians (upper middle of four) 20.8 / 4.7: PASSES by 14.1 m. Run alone (`--gtest_filter=
 // '*FreeTreatment*'`, 1 056 s beside two other runs): PASSES, medians 20.76 / 4.66 m.
+// Twelfth session (the binary of 6fd4b14; `ctest -L slow -R FreeTreatment -V`, 1 739 s beside
+// a CI run): seed 15 now pumps its second stage under both treatments; fixed / free per seed
+// 11-15, m: 20.76 / 4.66, 2.01 / 2.39, 5.15 / 0.27, 26.68 / 4.82, 7.49 / 33.37 -> medians
+// 7.49 / 4.66: PASSES by 2.83 m; per packing free is closer in 3, farther in 2.
 TEST(Ch3, FreeTreatmentBringsTheSecondSequentialFractureCloser) {
   auto distance = [](const std::string& name, long seed) -> double {
     const RunResult r = run_scene(name, seed);
