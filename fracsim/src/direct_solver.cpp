@@ -67,17 +67,17 @@ class DirectSolver final : public MechanicsSolver {
              tethers_in_[same].dof == m.tethers[same].dof &&
              tethers_in_[same].stiffness == m.tethers[same].stiffness)
         ++same;
-      for (std::size_t k = same; k < tethers_in_.size(); ++k) {
-        Column col;
-        col.add(tethers_in_[k].dof, std::sqrt(tethers_in_[k].stiffness));
-        down.push_back(col);
+      if (same < tethers_in_.size() || same < m.tethers.size()) {
+        auto columns = [same](const std::vector<Tether>& ts, std::vector<Column>& cols) {
+          for (std::size_t k = same; k < ts.size(); ++k) {
+            cols.emplace_back();
+            cols.back().add(ts[k].dof, std::sqrt(ts[k].stiffness));
+          }
+        };
+        columns(tethers_in_, down);
+        columns(m.tethers, up);
+        tethers_in_ = m.tethers;
       }
-      for (std::size_t k = same; k < m.tethers.size(); ++k) {
-        Column col;
-        col.add(m.tethers[k].dof, std::sqrt(m.tethers[k].stiffness));
-        up.push_back(col);
-      }
-      tethers_in_ = m.tethers;
       for (int b = 0; b < m.bonds(); ++b) {
         // A bond restored by a rejected (rolled back) time step comes back as an update.
         if (!beam_in_[b] && m.state[b] == BondState::kIntact) {
