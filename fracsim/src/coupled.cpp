@@ -250,6 +250,8 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
   fp.porosity = scene.porosity;
   fp.permeability = scene.permeability;
   fp.residual_aperture = scene.residual_aperture;
+  fp.cavitation = scene.cavitation;
+  fp.cavitation_pressure = scene.cavitation_pressure;
   std::unique_ptr<FlowLattice> lat;
   {
     auto sc = timer.scope("flow_setup");
@@ -697,12 +699,13 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
           st.residual));
     m.f_ext = f_mech;
     update_apertures(m, u, *lat, throat_bond, wet_pores);
-    fs.set_pressure(fs.pressure());  // the fracture volumes of that state as the reference
+    fs.set_pressure(fs.pressure(), fs.cavity());  // that state's fracture volumes: the reference
   }
   double t = 0, dt = std::min(scene.time_step, scene.end_time);
   const double min_dt = scene.time_step * 1e-6;
   long step = 0;
   double injected_total = 0, stored_total = 0, fracture_total = 0, leaked_total = 0;
+  double cavity_total = 0;
   common::Progress progress("time step", -1);
   FixedPointAccelerator accel(scene.coupling_acceleration, scene.coupling_relaxation);
   double burst_time = -1;  // start of the step last cut for too many breaks, and how often
@@ -738,6 +741,7 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
     // mechanics is under-relaxed. Bonds break only after the pressure has settled, then the
     // step is iterated again with the new cracks.
     const std::vector<double> p_start = fs.pressure();
+    const std::vector<double> cavity_start = fs.cavity();
     const Eigen::VectorXd u_start = u;
     std::vector<BondState> state_start = m.state;
     const std::vector<double> break_time_start = m.break_time;
@@ -768,7 +772,7 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
       auto sc = timer.scope("flow");
       std::swap(m.state, state_start);
       update_apertures(m, u_start, *lat, throat_bond, wet_pores);
-      fs.set_pressure(p_start);
+      fs.set_pressure(p_start, cavity_start);
       for (WellRt& wr : wells)
         for (ClusterRt& c : wr.clusters) c.vfrac_ref = cluster_fracture_volume(c);
       std::swap(m.state, state_start);
@@ -780,6 +784,8 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
       r.flow_refinements += ss.refinements;
       r.flow_stale_fallbacks += ss.stale_fallback;
       r.flow_extra_refinements += ss.extra_refinement;
+      r.cavitation_solves += ss.cavitation_solves;
+      r.cavitation_unsettled += !ss.cavitation_settled;
       for (WellRt& wr : wells)
         for (ClusterRt& c : wr.clusters) c.taken = cluster_inflow(wr, c, p_start, dt);
     };
@@ -1071,7 +1077,7 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
       r.events.resize(events_start);
       u = u_start;
       update_apertures(m, u_start, *lat, throat_bond, wet_pores);
-      fs.set_pressure(p_start);
+      fs.set_pressure(p_start, cavity_start);
       m.f_ext = f_mech;
       if (const int sig = stop_requested()) {
         interrupted(sig);
@@ -1106,13 +1112,15 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
     if (!std::isfinite(err) || err > 1e-8)
       throw common::RunError(fmt::format(
           "t = {:.6g} s: fluid mass balance broken (relative error {:.3g} > 1e-8; injected "
-          "{:.6g}, stored {:.6g}, fracture {:.6g}, leaked {:.6g} m3)",
+          "{:.6g}, stored {:.6g}, fracture {:.6g}, cavity {:.6g}, leaked {:.6g} m3)",
           t + dt, err, ss.balance.injected, ss.balance.stored, ss.balance.fracture,
-          ss.balance.leaked));
+          ss.balance.cavity, ss.balance.leaked));
     injected_total += ss.balance.injected;
     stored_total += ss.balance.stored;
     fracture_total += ss.balance.fracture;
     leaked_total += ss.balance.leaked;
+    cavity_total += ss.balance.cavity;
+    r.cavitated_pores_max = std::max(r.cavitated_pores_max, ss.cavitated_pores);
     r.coupling_passes += passes;
     r.coupling_unconverged += unconverged;
     for (double pk : fs.pressure())
@@ -1194,8 +1202,10 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
     total.stored = stored_total;
     total.fracture = fracture_total;
     total.leaked = leaked_total;
+    total.cavity = cavity_total;
     r.cumulative_mass_balance_error = total.relative_error();
   }
+  r.cavity_volume = fs.total_cavity();
   r.pore_x.resize(lat->pores());
   r.pore_y.resize(lat->pores());
   for (int k = 0; k < lat->pores(); ++k) {

@@ -317,7 +317,7 @@ std::vector<double> FlowLattice::fluid_forces(const std::vector<double>& p) cons
 
 double MassBalance::relative_error() const {
   const double scale = std::max({std::abs(injected), std::abs(stored), std::abs(fracture),
-                                 std::abs(leaked), throughput, 1e-6 * in_place});
+                                 std::abs(leaked), std::abs(cavity), throughput, 1e-6 * in_place});
   return scale > 0 ? std::abs(error()) / scale : 0.0;
 }
 
@@ -356,6 +356,9 @@ FlowSolver::FlowSolver(const FlowLattice& lattice, const FlowSolverOptions& opti
   group_.assign(n, -1);
   vfrac_ref_.resize(n);
   for (int k = 0; k < n; ++k) vfrac_ref_[k] = lattice.fracture_volume(k);
+  cavity_.assign(n, 0.0);
+  cavitated_.assign(n, 0);
+  cavity_c_.assign(n, 0.0);
 }
 
 FlowSolver::~FlowSolver() = default;
@@ -405,10 +408,22 @@ void FlowSolver::clear_injections() {
   std::fill(q_.begin(), q_.end(), 0.0);
 }
 
-void FlowSolver::set_pressure(const std::vector<double>& p) {
+void FlowSolver::set_pressure(const std::vector<double>& p, const std::vector<double>& cavity) {
   if (p.size() != p_.size()) throw std::invalid_argument("set_pressure: one value per pore");
+  if (!cavity.empty() && cavity.size() != p_.size())
+    throw std::invalid_argument("set_pressure: one cavity volume per pore, or none");
   p_ = p;
+  if (cavity.empty())
+    std::fill(cavity_.begin(), cavity_.end(), 0.0);
+  else
+    cavity_ = cavity;
   for (int k = 0; k < lat_->pores(); ++k) vfrac_ref_[k] = lat_->fracture_volume(k);
+}
+
+double FlowSolver::total_cavity() const {
+  double v = 0;
+  for (double c : cavity_) v += c;
+  return v;
 }
 
 double FlowSolver::throat_flux(int t) const {
@@ -519,7 +534,49 @@ void FlowSolver::clear_stabilization() {
 }
 
 double FlowSolver::matrix_storage(int k) const {
-  return lat_->storage(k) + (stab_c_.empty() ? 0.0 : stab_c_[k]);
+  return lat_->storage(k) + (stab_c_.empty() ? 0.0 : stab_c_[k]) +
+         (cavitated_[k] ? cavity_c_[k] : 0.0);
+}
+
+double FlowSolver::cavity_change(int k, double pk) const {
+  return cavitated_[k] ? cavity_c_[k] * (lat_->params().cavitation_pressure - pk) : -cavity_[k];
+}
+
+// The cavitated set as a complementarity problem (cavity >= 0, p >= p_cav, one of them at
+// its bound), solved by active sets: a cavitated pore whose cavity would go negative has
+// been refilled and is released; a saturated pore pulled below p_cav cavitates. The matrix
+// is an M-matrix, so the answer is unique and the set settles in a few solves. A cavitated
+// pore takes a compliance kCavityStiffness times its own storage and conductances x dt, so
+// it holds p_cav to about 1e-6 of the step's pressure change there; the balance counts the
+// cavity that compliance gives exactly. Returns whether the set changed.
+bool FlowSolver::update_cavitation(const std::vector<double>& p, double dt) {
+  constexpr double kCavityStiffness = 1e6;
+  const FlowLattice& L = *lat_;
+  const double pc = L.params().cavitation_pressure;
+  const double below = 1e-9 * std::max(std::abs(pc), 1e6);  // round-off, not cavitation
+  bool changed = false;
+  for (int k : free_pores_) {
+    if (group_[k] >= 0) continue;  // a wellbore's pores are fed by the pump
+    if (cavitated_[k]) {
+      if (cavity_[k] + cavity_change(k, p[k]) < 0) {
+        cavitated_[k] = 0;
+        changed = true;
+        // Taking the compliance out again would be a downdate by about 1e6 times what
+        // stays: refactor instead (cancellation; measured: a non-finite pressure after
+        // such downdates in a 10 303-disc two-cluster run).
+        factored_dt_inv_ = -1;
+      }
+    } else if (p[k] < pc - below) {
+      double g = 0;
+      for (int t : L.pore_throats(k))
+        if (t >= 0) g += L.conductance(t);
+      cavity_c_[k] = kCavityStiffness * (matrix_storage(k) + dt * g);
+      cavitated_[k] = 1;
+      changed = true;
+    }
+  }
+  if (changed) stab_changed_ = true;  // storage changed: update or refactor
+  return changed;
 }
 
 void FlowSolver::factorize(double dt_inv) {
@@ -684,12 +741,14 @@ int FlowSolver::update_factor(double dt_inv) {
 void FlowSolver::residual(double dt, const std::vector<double>& p, std::vector<double>& r) const {
   const FlowLattice& L = *lat_;
   r.assign(unknowns_, 0.0);
+  const bool cavitation = L.params().cavitation;
   for (int k : free_pores_) {
     const int j = free_index_[k];
     r[j] += q_[k];
     if (dt > 0) {
       r[j] -= (L.storage(k) * (p[k] - p_[k]) + (L.fracture_volume(k) - vfrac_ref_[k])) / dt;
       if (!stab_c_.empty()) r[j] -= stab_c_[k] * (p[k] - stab_ref_[k]) / dt;
+      if (cavitation) r[j] += cavity_change(k, p[k]) / dt;
     }
   }
   for (int t = 0; t < L.throats(); ++t) {
@@ -741,6 +800,8 @@ StepStats FlowSolver::solve(double dt) {
   if (need_analysis_) analyse();
   const double dt_inv = dt > 0 ? 1 / dt : 0.0;
   const int n = unknowns_;
+  const bool cavitation = L.params().cavitation && dt > 0;
+  if (!cavitation) std::fill(cavitated_.begin(), cavitated_.end(), 0);
   std::vector<double> p = p_;  // fixed pores already hold their new values
   if (groups_ > 0) {
     // The iterate starts with one pressure per group (the storage-weighted mean of p^n; the
@@ -769,6 +830,7 @@ StepStats FlowSolver::solve(double dt) {
         mb.stored += L.storage(k) * (pr[k] - p_[k]);
         mb.fracture += L.fracture_volume(k) - vfrac_ref_[k];
         if (!stab_c_.empty()) mb.fracture += stab_c_[k] * (pr[k] - stab_ref_[k]);
+        if (cavitation) mb.cavity += cavity_change(k, pr[k]);
       }
     }
     for (int t = 0; t < L.throats(); ++t) {
@@ -781,9 +843,10 @@ StepStats FlowSolver::solve(double dt) {
     }
     for (int k = 0; k < L.pores(); ++k) mb.in_place += L.storage(k) * std::abs(pr[k]);
     mb.in_place += L.total_fracture_volume();
+    if (cavitation) mb.in_place -= total_cavity() + mb.cavity;
     return mb;
   };
-  if (n > 0) {
+  auto linear_solve = [&] {
     if (factored_dt_inv_ != dt_inv) {
       factorize(dt_inv);
       st.refactored = true;
@@ -793,7 +856,7 @@ StepStats FlowSolver::solve(double dt) {
         factorize(dt_inv);
         st.refactored = true;
       } else {
-        st.rank1_updates = u;
+        st.rank1_updates += u;
       }
     }
     st.stale_entries = stale_;
@@ -859,6 +922,24 @@ StepStats FlowSolver::solve(double dt) {
       refine_exact();
     }
     cholmod_free_dense(&B, &C.c);
+  };
+  if (n > 0) {
+    // FlowParams::cavitation: solve, update the cavitated set, solve again while it changes.
+    constexpr int kMaxCavitationSolves = 30;
+    for (int solves = 1;; ++solves) {
+      linear_solve();
+      if (!cavitation) break;
+      st.cavitation_solves = solves;
+      if (!update_cavitation(p, dt)) break;
+      if (solves + 1 >= kMaxCavitationSolves) {
+        // Not settled: one last solve with the set as it stands, so that pressures, set and
+        // balance agree (a pore may end slightly off its bound).
+        linear_solve();
+        st.cavitation_solves = solves + 1;
+        st.cavitation_settled = false;
+        break;
+      }
+    }
   }
   for (double v : p)
     if (!std::isfinite(v)) throw common::RunError("flow solve produced a non-finite pressure");
@@ -869,8 +950,13 @@ StepStats FlowSolver::solve(double dt) {
   total_.stored += mb.stored;
   total_.fracture += mb.fracture;
   total_.leaked += mb.leaked;
+  total_.cavity += mb.cavity;
   total_.throughput += mb.throughput;
   total_.in_place = mb.in_place;
+  if (cavitation) {
+    for (int k : free_pores_) cavity_[k] += cavity_change(k, p[k]);
+    st.cavitated_pores = static_cast<int>(std::count(cavitated_.begin(), cavitated_.end(), 1));
+  }
   p_ = p;
   for (int k = 0; k < L.pores(); ++k) vfrac_ref_[k] = L.fracture_volume(k);
   return st;

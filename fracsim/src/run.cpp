@@ -531,6 +531,17 @@ RunResult simulate(const Scene& scene, const RunOptions& opt) {
     j["flow_stale_fallbacks"] = r.flow_stale_fallbacks;  // stale factor failed: refactored
     j["flow_extra_refinements"] = r.flow_extra_refinements;  // balance above 1e-10: refined on
     j["coupling_fallbacks"] = r.coupling_fallbacks;          // IQN-ILS passes that relaxed instead
+    if (!r.pore_pressure.empty()) {
+      const auto [lo, hi] = std::minmax_element(r.pore_pressure.begin(), r.pore_pressure.end());
+      j["final_pore_pressure_min_Pa"] = *lo;  // suction shows here without fluid.cavitation
+      j["final_pore_pressure_max_Pa"] = *hi;
+    }
+    if (scene.cavitation)
+      j["cavitation"] = {{"pressure_Pa", scene.cavitation_pressure},
+                         {"final_cavity_m3", r.cavity_volume},
+                         {"max_cavitated_pores", r.cavitated_pores_max},
+                         {"flow_solves", r.cavitation_solves},
+                         {"unsettled_solves", r.cavitation_unsettled}};
     j["end_time_s"] = r.end_time;
     j["stop_reason"] = r.stop_reason.empty() ? "end of the scene's time" : r.stop_reason;
   }

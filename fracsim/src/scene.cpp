@@ -188,6 +188,15 @@ const common::Schema& scene_schema() {
     s.quantity("fluid.compressibility", common::dim::kCompressibility, "4.5e-10 1/Pa",
                "Fluid compressibility c_f.")
         .min = 0;
+    s.boolean("fluid.cavitation", false,
+              "true: the liquid cavitates at fluid.cavitation_pressure (a fluid lag): a pore "
+              "opening faster than fluid reaches it stays at that pressure with part of its "
+              "volume unfilled, and inflow fills it first. false: the liquid takes any "
+              "tension (measured: -2 GPa in broken rock beside a fracture).");
+    s.quantity("fluid.cavitation_pressure", common::dim::kPressure, "0 MPa",
+               "With fluid.cavitation: the pressure the liquid cannot go below, gauge like "
+               "every pore pressure (0 = the initial pore pressure; minus the reservoir's "
+               "pore pressure for vapour in a tight matrix).");
     s.quantity("rock.permeability", common::dim::kPermeability, "100 nD",
                "Matrix permeability (flow lattice).")
         .min = 0;
@@ -438,6 +447,8 @@ Scene from_config(const common::Config& c) {
   }
   s.viscosity = c.quantity("fluid.viscosity");
   s.fluid_compressibility = c.quantity("fluid.compressibility");
+  s.cavitation = c.boolean("fluid.cavitation");
+  s.cavitation_pressure = c.quantity("fluid.cavitation_pressure");
   s.permeability = c.quantity("rock.permeability");
   s.porosity = c.number("rock.porosity");
   s.rock_compressibility = c.quantity("rock.compressibility");

@@ -412,3 +412,97 @@ TEST(FlowSolver, FixedStressTermKeepsTheFixedPoint) {
   EXPECT_LE(relative_pressure_difference(a, b), fracpipe::tol::kFactorAgreement);
   EXPECT_LT(s3.balance.relative_error(), fracpipe::tol::kMassBalance);
 }
+
+// FlowParams::cavitation against its exact answers. A crack opens in rock with no matrix
+// flow (permeability 0), so its pores form a closed region: the liquid in them expands to
+// the cavitation pressure p_c and the rest of the new volume stays unfilled, cavity = dV +
+// S p_c (p_c < 0). Injection at one end then refills the pores from there: a front behind
+// which the pores are full and above p_c, ahead of which they stay at p_c with a cavity
+// (each pore at one of its bounds), while the fluid content sum S (p - p_c) - cavity grows
+// by exactly what was injected. Once it all settles the pressure is p_c plus the injected
+// volume beyond the cavity over the storage. Without cavitation the same opening pulls the
+// liquid below p_c. Tolerances: 1e-6 relative, the cavity's compliance (1e6 times the
+// pore's storage and conductances) holding p_c to about 1e-6 of the pressure change.
+TEST(FlowSolver, CavitationLeavesTheVolumeTheLiquidCannotFill) {
+  constexpr double pc = -1e6;
+  auto lattice = [](bool cavitation) {
+    FlowParams fp;
+    fp.permeability = 0;
+    fp.cavitation = cavitation;
+    fp.cavitation_pressure = pc;
+    return FlowLattice(small_packing(), fp);
+  };
+  FlowLattice L = lattice(true), plain = lattice(false);
+  const std::vector<int> crack = L.throats_crossing(1, 7.3, 14, 7.3);
+  ASSERT_GT(crack.size(), 10u);
+  FlowSolver s(L), ref(plain);
+  for (int t : crack) {
+    L.set_aperture(t, 1e-4);
+    plain.set_aperture(t, 1e-4);
+  }
+  std::set<int> crack_pores;
+  for (int t : crack) crack_pores.insert({L.throat(t).a, L.throat(t).b});
+  double dv = 0, storage = 0;
+  for (int k : crack_pores) {
+    dv += L.fracture_volume(k);
+    storage += L.storage(k);
+  }
+  auto content = [&] {  // fluid in the crack's pores beyond "full at p_c" (m^3)
+    double f = -s.total_cavity();
+    for (int k : crack_pores) f += L.storage(k) * (s.pressure()[k] - pc);
+    return f;
+  };
+  const double dt = 10;
+  // Opening: the liquid expands to p_c, the cavity takes the rest.
+  const StepStats s1 = s.step(dt);
+  ref.step(dt);
+  const double cavity = dv + storage * pc;
+  ASSERT_GT(cavity, 0.2 * dv);  // the opening is far beyond what expansion can fill
+  EXPECT_NEAR(s.total_cavity(), cavity, 1e-6 * cavity);
+  EXPECT_NEAR(s1.balance.cavity, cavity, 1e-6 * cavity);
+  EXPECT_LT(s1.balance.relative_error(), fracpipe::tol::kMassBalance);
+  EXPECT_EQ(s1.cavitated_pores, static_cast<int>(crack_pores.size()));
+  EXPECT_TRUE(s1.cavitation_settled);
+  for (int k = 0; k < L.pores(); ++k) {
+    if (crack_pores.count(k)) {
+      EXPECT_NEAR(s.pressure()[k], pc, 1e-6 * std::abs(pc));
+      EXPECT_LT(ref.pressure()[k], 1.5 * pc);  // the plain liquid is pulled well below p_c
+    } else {
+      EXPECT_EQ(s.pressure()[k], 0.0);
+      EXPECT_EQ(s.cavity()[k], 0.0);
+    }
+  }
+  // Half the cavity injected at the crack's first pore: a refilled stretch behind a front.
+  const int src = L.throat(crack.front()).a;
+  s.set_injection(src, 0.5 * cavity / dt);
+  const StepStats s2 = s.step(dt);
+  EXPECT_TRUE(s2.cavitation_settled);
+  EXPECT_LT(s2.balance.relative_error(), fracpipe::tol::kMassBalance);
+  EXPECT_NEAR(content(), -0.5 * cavity, 1e-6 * cavity);
+  int full = 0, cavitated = 0;
+  for (int k : crack_pores) {
+    const double cav = s.cavity()[k], p = s.pressure()[k];
+    EXPECT_GE(cav, -1e-12 * cavity);
+    EXPECT_GE(p, pc - 1e-6 * std::abs(pc));
+    EXPECT_TRUE(cav <= 1e-9 * cavity || std::abs(p - pc) <= 1e-6 * std::abs(pc)) << k;
+    full += cav == 0 && p > pc + 1;
+    cavitated += cav > 0;
+  }
+  EXPECT_EQ(s.cavity()[src], 0.0);
+  EXPECT_GT(s.pressure()[src], pc + 1e3);
+  EXPECT_GT(full, 1);
+  EXPECT_GT(cavitated, 1);
+  EXPECT_EQ(cavitated, s2.cavitated_pores);
+  // The rest plus 1e-4 m^3, then long steps without injection until it settles.
+  const double excess = 1e-4;
+  s.set_injection(src, (0.5 * cavity + excess) / dt);
+  EXPECT_LT(s.step(dt).balance.relative_error(), fracpipe::tol::kMassBalance);
+  s.set_injection(src, 0.0);
+  for (int n = 0; n < 5; ++n)
+    EXPECT_LT(s.step(1e6).balance.relative_error(), fracpipe::tol::kMassBalance);
+  EXPECT_EQ(s.total_cavity(), 0.0);
+  EXPECT_NEAR(content(), excess, 1e-6 * cavity);
+  const double rise = excess / storage;
+  for (int k : crack_pores) EXPECT_NEAR(s.pressure()[k] - pc, rise, 1e-6 * rise) << k;
+  EXPECT_LT(s.cumulative().relative_error(), fracpipe::tol::kMassBalance);
+}

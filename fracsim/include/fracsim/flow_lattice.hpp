@@ -25,6 +25,12 @@ struct FlowParams {
   double porosity = 0.1;                   // default matrix porosity of every pore
   double permeability = 1e-15;             // default matrix permeability of every throat (m^2)
   double residual_aperture = 0.0;          // added to the aperture of every open throat (m)
+  // Cavitation (a fluid lag): the liquid cannot be pulled below cavitation_pressure (gauge,
+  // like every pressure here: 0 is the initial pore pressure). A pore whose volume grows
+  // faster than fluid reaches it stays at that pressure and keeps the rest of its volume
+  // unfilled (FlowSolver::cavity); inflow fills it first. Off: the liquid takes any tension.
+  bool cavitation = false;
+  double cavitation_pressure = 0.0;  // Pa
 };
 
 struct Pore {
@@ -164,16 +170,18 @@ struct FlowSolverOptions {
   double stale_tolerance = 0.0;
 };
 
-// Volumes of one step or cumulated (m^3). Balance: injected = stored + fracture + leaked.
+// Volumes of one step or cumulated (m^3). Balance: injected = stored + fracture - cavity +
+// leaked.
 struct MassBalance {
   double injected = 0;    // sum of source rates x dt
   double stored = 0;      // compressive storage: sum S_k (p^{n+1} - p^n) over free pores
   double fracture = 0;    // change of fracture volume of the free pores
   double leaked = 0;      // net outflow through fixed-pressure pores
+  double cavity = 0;      // change of the unfilled (cavitated) volume of the free pores
   double throughput = 0;  // sum of |flow| through fixed-pressure pores (the scale of leaked)
-  // Fluid in play at the end of the step: sum S_k |p_k| + fracture volume (m^3).
+  // Fluid in play at the end of the step: sum S_k |p_k| + fracture volume - cavity (m^3).
   double in_place = 0;
-  double error() const { return injected - stored - fracture - leaked; }
+  double error() const { return injected - stored - fracture + cavity - leaked; }
   // |error| / max(|injected|, |stored|, |fracture|, throughput, 1e-6 in_place) (0 when
   // nothing moved). The in_place floor only matters in idle steps (shut-in, nothing pumped:
   // every term is round-off, e.g. stored = -1.9e-17 m^3 alone gave "relative error 1");
@@ -189,6 +197,11 @@ struct StepStats {
   int stale_entries = 0;        // changes left out of the factor (FlowSolverOptions)
   bool stale_fallback = false;  // the stale factor did not converge: refactored
   int extra_refinement = 0;     // the exact factor's balance needed more refinement
+  // FlowParams::cavitation: solves of the step (one per change of the set of cavitated
+  // pores), whether that set settled, and how many pores end the step cavitated.
+  int cavitation_solves = 0;
+  bool cavitation_settled = true;
+  int cavitated_pores = 0;
 };
 
 class FlowSolver {
@@ -216,10 +229,13 @@ class FlowSolver {
   // Point source at a pore (m^3/s, positive = injection); replaces the previous rate.
   void set_injection(int pore, double rate);
   void clear_injections();
-  // Pressure of every pore (fixed pores carry their fixed value). Setting it also takes
-  // the lattice's current fracture volumes as the reference for the next step.
-  void set_pressure(const std::vector<double>& p);
+  // Pressure of every pore (fixed pores carry their fixed value) and, with cavitation, the
+  // unfilled volume of every pore (m^3; empty: none). Setting them also takes the lattice's
+  // current fracture volumes as the reference for the next step.
+  void set_pressure(const std::vector<double>& p, const std::vector<double>& cavity = {});
   const std::vector<double>& pressure() const { return p_; }
+  const std::vector<double>& cavity() const { return cavity_; }
+  double total_cavity() const;
 
   // A fixed-stress term for the flow-mechanics coupling: until cleared, each step takes pore
   // k's fracture volume as its current one plus c[k] (p_k - p_ref[k]) (c in m^3/Pa: the
@@ -249,11 +265,21 @@ class FlowSolver {
   void factorize(double dt_inv);
   int update_factor(double dt_inv);
   void residual(double dt, const std::vector<double>& p, std::vector<double>& r) const;
-  double matrix_storage(int k) const;  // storage plus the fixed-stress term (m^3/Pa)
+  // Storage plus the fixed-stress term and, for a cavitated pore, its cavity's compliance
+  // (m^3/Pa).
+  double matrix_storage(int k) const;
+  // The cavity's change this step at pressure pk (m^3): c (p_cav - pk) while cavitated (a
+  // very compliant storage that holds the pressure at p_cav), else the refill of the cavity
+  // the step began with.
+  double cavity_change(int k, double pk) const;
+  bool update_cavitation(const std::vector<double>& p, double dt);
   struct Chol;
   const FlowLattice* lat_;
   FlowSolverOptions opt_;
   std::vector<double> p_, q_, vfrac_ref_;
+  std::vector<double> cavity_;             // unfilled volume of each pore at the step's start (m^3)
+  std::vector<char> cavitated_;            // pores held at the cavitation pressure in this solve
+  std::vector<double> cavity_c_;           // their compliance in the matrix (m^3/Pa)
   std::vector<double> stab_c_, stab_ref_;  // empty without the fixed-stress term
   bool stab_changed_ = false;
   std::vector<char> fixed_;

@@ -88,6 +88,12 @@ struct RunResult {
   long flow_stale_fallbacks = 0;    // solves the stale factor could not finish (refactored)
   long flow_extra_refinements = 0;  // exact-factor solves refined on for their balance
   long coupling_fallbacks = 0;      // coupling passes where IQN-ILS fell back to relaxation
+  // fluid.cavitation: the unfilled volume at the end (m^3), the most pores cavitated at the
+  // end of a step, the flow solves the cavitated sets took, and solves whose set had not
+  // settled after the cap.
+  double cavity_volume = 0;
+  int cavitated_pores_max = 0;
+  long cavitation_solves = 0, cavitation_unsettled = 0;
   double end_time = 0;
   std::string stop_reason;  // why the run ended before the scene's end time ("" if it did not)
   double final_residual = 0;

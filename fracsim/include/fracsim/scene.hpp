@@ -43,6 +43,8 @@ struct Scene {
   std::vector<Crack> cracks;
   // Flow (built and run only when the scene injects: DESIGN 3.7).
   double viscosity = 1e-3, fluid_compressibility = 4.5e-10;
+  bool cavitation = false;         // FlowParams::cavitation
+  double cavitation_pressure = 0;  // Pa, gauge
   double permeability = 0, porosity = 0.1, rock_compressibility = 0;
   double residual_aperture = 0;
   double flow_stale_factor = 0;       // FlowSolverOptions::stale_tolerance
