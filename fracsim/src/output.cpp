@@ -189,6 +189,7 @@ void write_outputs(const Scene& scene, const RunResult& r, const std::string& h5
     h.write("/flow/x", r.pore_x);
     h.write("/flow/y", r.pore_y);
     h.write("/flow/pressure", r.pore_pressure);
+    if (!r.pore_cavity.empty()) h.write("/flow/cavity", r.pore_cavity);  // fluid.cavitation
     h.attribute("/flow", "meaning", "pore (Delaunay triangle) centroids and final pressures");
   }
   for (const WellboreSeries& w : r.wellbores) {

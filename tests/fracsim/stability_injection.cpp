@@ -235,6 +235,39 @@ TEST(Injection, BurstBatchesAfterUnconvergedStepsStayFinite) {
   for (double v : r.pore_pressure) ASSERT_TRUE(std::isfinite(v));
 }
 
+// The crushing burst with fluid.cavitation (at 0, the initial pore pressure): pores that
+// open faster than the 1000 cP fluid reaches them keep a cavity at 0 instead of pulling the
+// liquid into tension. The run must end without NaN, with the balance held (the cavity
+// counted), and no pore below the cavitation pressure by more than 1 kPa (the cavity's
+// compliance holds it to about 1e-6 of the pressure change, here up to 100 MPa). Measured
+// (`fracsim run`, b3f4c9c): to 0.3 s with 48 breaks, 1 burst kept, 42 pores cavitated at
+// most, 2.4e-3 m^3 unfilled at the end, lowest final pore pressure -0.27 Pa, balance 1.5e-14,
+// 2.7 s of CPU; without cavitation the same block broke 507 bonds, pulled by suction.
+TEST(Injection, CavitatingBurstKeepsThePressureFloor) {
+  std::string text = crushing_block("", "", ", stop_at_boundary: false");
+  const std::string mu = "viscosity: 1000 cP";
+  ASSERT_NE(text.find(mu), std::string::npos);
+  text.replace(text.find(mu), mu.size(), mu + ", cavitation: true");
+  const RunResult r = run_quiet(text, "kgd_small.yaml (burst, 4 m wide, cavitation)");
+  EXPECT_NEAR(r.end_time, 0.3, 1e-9) << r.stop_reason;
+  EXPECT_LE(r.max_mass_balance_error, 1e-8);
+  EXPECT_LE(r.cumulative_mass_balance_error, 1e-8);
+  EXPECT_GT(r.cavitated_pores_max, 0);  // the case this test is about
+  EXPECT_GT(r.cavity_volume, 0.0);
+  EXPECT_EQ(r.cavitation_unsettled, 0);
+  ASSERT_EQ(r.pore_cavity.size(), r.pore_pressure.size());
+  for (double v : r.pore_pressure) {
+    ASSERT_TRUE(std::isfinite(v));
+    EXPECT_GE(v, -1e3);
+  }
+  for (double v : r.pore_cavity) EXPECT_GE(v, -1e-12);
+  for (double v : r.wellbores.at(0).pressure) ASSERT_TRUE(std::isfinite(v));
+  std::printf(
+      "%zu breaks, %ld bursts, %d pores cavitated at most, cavity %.3g m3, lowest p %.3g Pa\n",
+      r.events.size(), r.unstable_bursts, r.cavitated_pores_max, r.cavity_volume,
+      *std::min_element(r.pore_pressure.begin(), r.pore_pressure.end()));
+}
+
 // domain.intact_margin: the walls stand for the intact far field, so the burst above, run
 // on with a 0.5 m margin (2.5 mean diameters), breaks no bond of a particle whose edge lies
 // within 0.5 m of a wall (checked here from the geometry, not from the bonds' strengths),

@@ -67,6 +67,7 @@ struct RunResult {
   std::vector<WellboreSeries> wellbores;
   std::vector<FractureSource> sources;
   std::vector<double> pore_x, pore_y, pore_pressure;
+  std::vector<double> pore_cavity;  // fluid.cavitation: unfilled volume per pore at the end (m^3)
   // Particle pairs without a bond whose void is open and holds fluid at the end.
   std::vector<std::array<int, 2>> wet_voids;
   double max_mass_balance_error = 0;  // largest per-step relative error
