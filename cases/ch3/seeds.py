@@ -5,11 +5,12 @@ a near-chaotic fracture pattern, so a trend is judged on the median over seeds.
   cases/ch3/seeds.py OUT_DIR [--seeds 11,12,13] [--radius-scale 2] [--jobs 1]
                      [--fracsim build/fracsim/fracsim] [--scenes two_simultaneous]
                      [--flow KEY=VALUE ...] [--mechanics KEY=VALUE ...]
-                     [--timeout SECONDS]
+                     [--fluid KEY=VALUE ...] [--timeout SECONDS]
 
 Runs cases/ch3/full/<scene>*.yaml with the radii multiplied by --radius-scale (2: the slow
 test's 10 303 discs) and `seed:` replaced (and each --flow key added to the scene's `flow:` map, e.g.
---flow voids_stay_open=true; each --mechanics key likewise to `mechanics:`), skipping runs whose summary.json exists; then
+--flow voids_stay_open=true; each --mechanics key likewise to `mechanics:`, each --fluid key
+to `fluid:`, e.g. --fluid cavitation=true), skipping runs whose summary.json exists; then
 writes OUT_DIR/seeds.md and OUT_DIR/seeds.csv: per scene and seed the pair's mean
 |tip deviation| (two_simultaneous) or the second tip's horizontal distance to the first
 cluster (two_sequential; cases/ch3/trends.py), and per scene the median and mean.
@@ -46,8 +47,10 @@ def add_key(text, path, section, kv):
     return text
 
 
-def scene_text(path, scale, seed, flow=(), mechanics=()):
+def scene_text(path, scale, seed, flow=(), mechanics=(), fluid=()):
     text = open(path).read()
+    for kv in fluid:
+        text = add_key(text, path, "fluid", kv)
     for kv in mechanics:
         text = add_key(text, path, "mechanics", kv)
     for kv in flow:
@@ -90,7 +93,7 @@ def run_one(a, path, seed):
     run_dir = os.path.join(folder, name)
     if not os.path.exists(os.path.join(run_dir, "summary.json")):
         with open(scene, "w") as f:
-            f.write(scene_text(path, a.radius_scale, seed, a.flow, a.mechanics))
+            f.write(scene_text(path, a.radius_scale, seed, a.flow, a.mechanics, a.fluid))
     rc = run_fracsim(a.fracsim, scene, run_dir, a.timeout)
     if rc != 0:
         what = f"killed after {a.timeout:g} s" if rc == "timeout" else f"fracsim exited {rc}"
@@ -111,6 +114,7 @@ def main():
     ap.add_argument("--scenes", default="two_simultaneous")
     ap.add_argument("--flow", action="append", default=[], metavar="KEY=VALUE")
     ap.add_argument("--mechanics", action="append", default=[], metavar="KEY=VALUE")
+    ap.add_argument("--fluid", action="append", default=[], metavar="KEY=VALUE")
     ap.add_argument("--timeout", type=float, default=None,
                     help="kill a run after this many seconds (it then gives no value)")
     a = ap.parse_args()

@@ -854,6 +854,7 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
       r.flow_refinements += ss.refinements;
       r.flow_stale_fallbacks += ss.stale_fallback;
       r.flow_extra_refinements += ss.extra_refinement;
+      r.flow_update_fallbacks += ss.update_fallbacks;
       r.cavitation_solves += ss.cavitation_solves;
       r.cavitation_unsettled += !ss.cavitation_settled;
       for (WellRt& wr : wells)

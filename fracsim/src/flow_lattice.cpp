@@ -847,14 +847,16 @@ StepStats FlowSolver::solve(double dt) {
     return mb;
   };
   auto linear_solve = [&] {
+    const std::vector<double> p_in = p;
+    bool fresh = false;  // factored from scratch in this solve
     if (factored_dt_inv_ != dt_inv) {
       factorize(dt_inv);
-      st.refactored = true;
+      st.refactored = fresh = true;
     } else if (factored_revision_ != L.revision() || stab_changed_) {
       const int u = update_factor(dt_inv);
       if (u < 0) {
         factorize(dt_inv);
-        st.refactored = true;
+        st.refactored = fresh = true;
       } else {
         st.rank1_updates += u;
       }
@@ -916,9 +918,19 @@ StepStats FlowSolver::solve(double dt) {
       // broke 500 bonds, 1e-11 with the exact factor).
       st.stale_fallback = true;
       factorize(dt_inv);
-      st.refactored = true;
+      st.refactored = fresh = true;
       st.stale_entries = 0;
       p = p0;
+      refine_exact();
+    }
+    if (!fresh && std::any_of(p.begin(), p.end(), [](double v) { return !std::isfinite(v); })) {
+      // An updated factor that lost its accuracy (e.g. many large updates and downdates):
+      // the same solve from a fresh factorisation.
+      ++st.update_fallbacks;
+      factorize(dt_inv);
+      st.refactored = true;
+      st.stale_entries = 0;
+      p = p_in;
       refine_exact();
     }
     cholmod_free_dense(&B, &C.c);

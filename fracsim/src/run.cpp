@@ -530,6 +530,7 @@ RunResult simulate(const Scene& scene, const RunOptions& opt) {
     j["flow_refinements"] = r.flow_refinements;          // refinement solves
     j["flow_stale_fallbacks"] = r.flow_stale_fallbacks;  // stale factor failed: refactored
     j["flow_extra_refinements"] = r.flow_extra_refinements;  // balance above 1e-10: refined on
+    j["flow_update_fallbacks"] = r.flow_update_fallbacks;    // non-finite: refactored
     j["coupling_fallbacks"] = r.coupling_fallbacks;          // IQN-ILS passes that relaxed instead
     if (!r.pore_pressure.empty()) {
       const auto [lo, hi] = std::minmax_element(r.pore_pressure.begin(), r.pore_pressure.end());

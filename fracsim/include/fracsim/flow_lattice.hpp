@@ -197,6 +197,7 @@ struct StepStats {
   int stale_entries = 0;        // changes left out of the factor (FlowSolverOptions)
   bool stale_fallback = false;  // the stale factor did not converge: refactored
   int extra_refinement = 0;     // the exact factor's balance needed more refinement
+  int update_fallbacks = 0;     // an updated factor gave non-finite pressures: refactored
   // FlowParams::cavitation: solves of the step (one per change of the set of cavitated
   // pores), whether that set settled, and how many pores end the step cavitated.
   int cavitation_solves = 0;

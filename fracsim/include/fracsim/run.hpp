@@ -88,6 +88,7 @@ struct RunResult {
   long flow_refinements = 0;        // iterative-refinement solves of the flow
   long flow_stale_fallbacks = 0;    // solves the stale factor could not finish (refactored)
   long flow_extra_refinements = 0;  // exact-factor solves refined on for their balance
+  long flow_update_fallbacks = 0;   // updated factors that gave non-finite pressures
   long coupling_fallbacks = 0;      // coupling passes where IQN-ILS fell back to relaxation
   // fluid.cavitation: the unfilled volume at the end (m^3), the most pores cavitated at the
   // end of a step, the flow solves the cavitated sets took, and solves whose set had not
