@@ -19,7 +19,9 @@ rock:
   critical_rotation: {mean: 0.005 rad, sd: 0 rad}
 mechanics: {calibrate_poisson: false, failure_strain: induced}
 stress: {s_hmin: 100 MPa, s_hmax: 100 MPa}
-fluid: {viscosity: 1000 cP, compressibility: 4.5e-10 1/Pa}
+# cavitation: false, as in kgd_viscous_hexagonal.yaml: the M-vertex holds the liquid in tension at
+# the tip.
+fluid: {cavitation: false, viscosity: 1000 cP, compressibility: 4.5e-10 1/Pa}
 flow: {residual_aperture: 10 um}
 cracks:
   - {center: [12 m, 12 m], length: 1.2 m, angle: 0 deg, pressure: 0 MPa, fluid_pressure: 100 MPa}

@@ -27,7 +27,12 @@ rock:
   critical_rotation: {mean: 0.005 rad, sd: 0 rad}
 mechanics: {calibrate_poisson: false}
 stress: {s_hmin: 30 MPa, s_hmax: 0 MPa}
-fluid: {viscosity: 1000 cP, compressibility: 4.5e-10 1/Pa}
+# cavitation: false: the zero-toughness M-vertex has the fluid at the tip, its net pressure
+# falling to -inf (logarithmically) there: a liquid in tension. With fluid.cavitation (the
+# default, at 0) this unconfined crack grows a fluid lag instead, which the formulas do not
+# describe (measured, 2026-12-21: the broken bonds then run 79-117% beyond l, the net
+# pressure's worst error 22.5% against 6.1% without).
+fluid: {viscosity: 1000 cP, compressibility: 4.5e-10 1/Pa, cavitation: false}
 flow: {residual_aperture: 10 um}
 cracks:
   - {center: [12 m, 12 m], length: 1.2 m, angle: 0 deg, pressure: 0 MPa}

@@ -471,10 +471,11 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
   // pores outside the well's group, plus the growth of its pores' fracture volume and
   // compressed fluid, all at the apertures and pressures of that solve.
   auto cluster_inflow = [&](const WellRt& wr, const ClusterRt& c, const std::vector<double>& p0,
-                            double tau) {
+                            const std::vector<double>& cavity0, double tau) {
     double q = (cluster_fracture_volume(c) - c.vfrac_ref) / tau;
     for (int pq : c.pores) {
       q += lat->storage(pq) * (fs.pressure()[pq] - p0[pq]) / tau;
+      q += (cavity0[pq] - fs.cavity()[pq]) / tau;  // a cavity the pores had, now filled
       for (int th : lat->pore_throats(pq)) {
         if (th < 0) continue;
         const Throat& tt = lat->throat(th);
@@ -858,7 +859,7 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
       r.cavitation_solves += ss.cavitation_solves;
       r.cavitation_unsettled += !ss.cavitation_settled;
       for (WellRt& wr : wells)
-        for (ClusterRt& c : wr.clusters) c.taken = cluster_inflow(wr, c, p_start, dt);
+        for (ClusterRt& c : wr.clusters) c.taken = cluster_inflow(wr, c, p_start, cavity_start, dt);
     };
     for (int round = 0;; ++round) {
       double change = 0;

@@ -393,6 +393,8 @@ void FlowSolver::fix_pressure(int pore, double p) {
   if (!fixed_[pore]) need_analysis_ = true;
   fixed_[pore] = 1;
   p_[pore] = p;
+  cavity_[pore] = 0;  // a fixed pressure is supplied from outside: the pore is full
+  if (cavitated_[pore]) cavitated_[pore] = 0, factored_dt_inv_ = -1;
 }
 
 void FlowSolver::release_pressure(int pore) {
@@ -801,7 +803,13 @@ StepStats FlowSolver::solve(double dt) {
   const double dt_inv = dt > 0 ? 1 / dt : 0.0;
   const int n = unknowns_;
   const bool cavitation = L.params().cavitation && dt > 0;
-  if (!cavitation) std::fill(cavitated_.begin(), cavitated_.end(), 0);
+  for (int k = 0; k < L.pores(); ++k)
+    if (cavitated_[k] && (!cavitation || group_[k] >= 0)) {
+      // Linked to a wellbore since (or no cavitation): the pump refills its cavity, which
+      // the step counts as refill (cavity_change); its compliance leaves the matrix.
+      cavitated_[k] = 0;
+      factored_dt_inv_ = -1;
+    }
   std::vector<double> p = p_;  // fixed pores already hold their new values
   if (groups_ > 0) {
     // The iterate starts with one pressure per group (the storage-weighted mean of p^n; the

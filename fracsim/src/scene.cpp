@@ -195,7 +195,7 @@ const common::Schema& scene_schema() {
     s.quantity("fluid.compressibility", common::dim::kCompressibility, "4.5e-10 1/Pa",
                "Fluid compressibility c_f.")
         .min = 0;
-    s.boolean("fluid.cavitation", false,
+    s.boolean("fluid.cavitation", true,
               "true: the liquid cavitates at fluid.cavitation_pressure (a fluid lag): a pore "
               "opening faster than fluid reaches it stays at that pressure with part of its "
               "volume unfilled, and inflow fills it first. false: the liquid takes any "

@@ -55,7 +55,10 @@ RunResult run_quiet(const std::string& text, const std::string& name) {
 
 // The viscous notch's burst in a block 4 m wide, the notch 1.6 m from each side wall (packing
 // seed 6), to t = 0.3 s with at most 5 breaks per step; `domain_more` and `mechanics_more`
-// are added to the `domain:` and `mechanics:` maps, `time_more` to `time:`.
+// are added to the `domain:` and `mechanics:` maps, `time_more` to `time:`. Without
+// cavitation (fluid.cavitation: false): the tests on it were written for, and measured on, the
+// block the liquid's suction crushed (CavitatingBurstKeepsThePressureFloor: the same block
+// with cavitation).
 std::string crushing_block(const std::string& domain_more, const std::string& mechanics_more,
                            const std::string& time_more) {
   return kgd_small_with(
@@ -63,7 +66,7 @@ std::string crushing_block(const std::string& domain_more, const std::string& me
        {"width: 12 m", "width: 4 m" + domain_more},
        {"center: [6 m, 6 m]", "center: [2 m, 6 m]"},
        {"at: [6 m, 6 m]", "at: [2 m, 6 m]"},
-       {"viscosity: 0.1 cP", "viscosity: 1000 cP"},
+       {"viscosity: 0.1 cP", "viscosity: 1000 cP, cavitation: false"},
        {"rate: 1.0e-5 m^3/s", "rate: 0.026 m^3/s"},
        {"mechanics: {calibrate_poisson: false}",
         "mechanics: {calibrate_poisson: false" + mechanics_more + "}"},
@@ -189,6 +192,12 @@ TEST(Injection, UnstableBurstIsKeptInsteadOfCrawling) {
 // run`: 80 breaks to t = 0.166 s, and 407 breaks to 0.3 s without the key, 80 particles
 // loose). With seeds 3, 4, 5 and 7 (not rechecked since) the fluid follows the
 // same burst to the wall and the run stops by the wet-fracture rule instead.
+//
+// Without cavitation (crushing_block): the burst is the suction's. With the liquid
+// cavitating at 0 (the default since 2026-12-21) the same block's wet fracture reaches the
+// left wall at t = 0.137 s and the run stops by the wet-fracture rule, and it breaks 48 bonds
+// to 0.3 s without the key (CavitatingBurstKeepsThePressureFloor below): no burst at the
+// container to test.
 TEST(Injection, UnstableBurstAtTheContainerEndsTheRun) {
   auto run = [](bool stop) {
     return run_quiet(
@@ -245,9 +254,9 @@ TEST(Injection, BurstBatchesAfterUnconvergedStepsStayFinite) {
 // 2.7 s of CPU; without cavitation the same block broke 507 bonds, pulled by suction.
 TEST(Injection, CavitatingBurstKeepsThePressureFloor) {
   std::string text = crushing_block("", "", ", stop_at_boundary: false");
-  const std::string mu = "viscosity: 1000 cP";
-  ASSERT_NE(text.find(mu), std::string::npos);
-  text.replace(text.find(mu), mu.size(), mu + ", cavitation: true");
+  const std::string off = "cavitation: false";
+  ASSERT_NE(text.find(off), std::string::npos);
+  text.replace(text.find(off), off.size(), "cavitation: true");
   const RunResult r = run_quiet(text, "kgd_small.yaml (burst, 4 m wide, cavitation)");
   EXPECT_NEAR(r.end_time, 0.3, 1e-9) << r.stop_reason;
   EXPECT_LE(r.max_mass_balance_error, 1e-8);

@@ -108,9 +108,11 @@ TEST(KGD, ToughnessDominatedOnTheRegularLattice) {
 //   far from the crack (the in-situ strain), at every snapshot;
 // - l: the fluid-filled length at every snapshot, the farthest pore on the crack line whose
 //   net pressure is above 1% of the line's highest. The M-vertex has the fluid at the tip;
-//   the lattice breaks bonds ahead of the fluid front, where the fluid, which cannot
-//   cavitate here, holds suction (no fluid-lag model): the extent of the broken bonds is
-//   printed and not held to l (docs/verification.md).
+//   the lattice breaks bonds ahead of the fluid front, where the fluid, which the scene
+//   keeps from cavitating (`cavitation: false`: the M-vertex's own tip pressure goes to
+//   -inf), holds suction: the extent of the broken bonds is printed and not held to l
+//   (docs/verification.md). With cavitation at 0 (2026-12-21) the worst net pressure error
+//   was 22.5% and the breaks ran 79-117% beyond l: a fluid lag the formulas do not have.
 // And no break more than 0.3 m off the notch line: the neighbouring row gaps (+-0.173 m) may
 // break (the crack is a damage band there), a branch away from the line may not (unconfined,
 // 385 of 511 breaks were off it).

@@ -43,7 +43,7 @@ struct Scene {
   std::vector<Crack> cracks;
   // Flow (built and run only when the scene injects: DESIGN 3.7).
   double viscosity = 1e-3, fluid_compressibility = 4.5e-10;
-  bool cavitation = false;         // FlowParams::cavitation
+  bool cavitation = true;          // FlowParams::cavitation (fluid.cavitation)
   double cavitation_pressure = 0;  // Pa, gauge
   double permeability = 0, porosity = 0.1, rock_compressibility = 0;
   double residual_aperture = 0;
