@@ -519,7 +519,6 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
   const double u_limit = 0.5 * std::min(scene.packing.box.width, scene.packing.box.height);
   // Which particles are broken loose (loose_particles below, refreshed with the fluid forces).
   std::vector<char> loose_cache(m.particles(), 0);
-  std::vector<int> loose_piece_size(m.particles(), 0);  // of each loose particle's piece
   // The pieces the intact bonds join (loose_particles below; a thrown particle's message).
   auto intact_pieces = [&] {
     common::DisjointSets pieces(m.particles());
@@ -606,7 +605,6 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
     long count = 0;
     for (int i = 0; i < n; ++i) {
       loose_cache[i] = !held[find(i)];
-      loose_piece_size[i] = loose_cache[i] ? size[find(i)] : 0;
       count += loose_cache[i];
       if (loose_cache[i] && !loose_tethered[i]) {
         loose_tethered[i] = 1;
@@ -649,30 +647,6 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
   const Eigen::VectorXd f_mech = m.f_ext;  // crack pressures, if any (held constant)
   // The external load: the crack pressures plus the fluid forces of pore pressures `pr` on
   // every particle still held to the rock.
-  // mechanics.loose_fluid_force: jammed. A small loose piece (a grain or a few, as a
-  // damage zone leaves them) is wedged between the fluid and the rock: the fluid's push on
-  // it reaches the rock through its contacts instead of being lost. Each loose particle of a
-  // piece of at most kJammedPiece particles hands its fluid force to the held particles
-  // ahead of it: its Delaunay neighbours (through loose ones, up to kJammedDepth deep) not
-  // loose themselves, weighted by how far each lies in the force's direction (cos > 0);
-  // with none ahead the force is dropped, as with `drop`. The total force on the rock is
-  // then the fluid's, where `drop` loses the part on loose grains (measured: a perforation
-  // walled in by loose grains, 10 303-disc two-cluster scene, packing 14, pumped to 2.6 GPa
-  // pushing on nothing).
-  constexpr int kJammedPiece = 8, kJammedDepth = 3;
-  std::vector<std::vector<int>> neighbours;
-  if (scene.loose_fluid_force_jammed) {
-    neighbours.resize(m.particles());
-    for (const Pore& po : lat->pore_list())
-      for (int a = 0; a < 3; ++a) {
-        neighbours[po.v[a]].push_back(po.v[(a + 1) % 3]);
-        neighbours[po.v[(a + 1) % 3]].push_back(po.v[a]);
-      }
-    for (auto& nb : neighbours) {
-      std::sort(nb.begin(), nb.end());
-      nb.erase(std::unique(nb.begin(), nb.end()), nb.end());
-    }
-  }
   auto apply_fluid_forces = [&](const std::vector<double>& pr) {
     const std::vector<double> ff = lat->fluid_forces(pr);
     m.f_ext = f_mech;
@@ -681,50 +655,6 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
       if (loose[i]) continue;
       m.f_ext[3 * i] += ff[2 * i] / scene.thickness;
       m.f_ext[3 * i + 1] += ff[2 * i + 1] / scene.thickness;
-    }
-    if (neighbours.empty()) return;
-    std::vector<int> front, next, seen_list, receivers;
-    std::vector<char> seen(m.particles(), 0);
-    std::vector<double> weight;
-    for (int i = 0; i < m.particles(); ++i) {
-      if (!loose[i] || loose_piece_size[i] > kJammedPiece) continue;
-      const double fx = ff[2 * i], fy = ff[2 * i + 1];
-      if (fx == 0 && fy == 0) continue;
-      const double xi = pk.x[i] + u[3 * i], yi = pk.y[i] + u[3 * i + 1];
-      receivers.clear();
-      weight.clear();
-      front.assign(1, i);
-      seen[i] = 1;
-      seen_list.assign(1, i);
-      double wsum = 0;
-      for (int depth = 0; depth < kJammedDepth && receivers.empty() && !front.empty(); ++depth) {
-        next.clear();
-        for (int a : front)
-          for (int j : neighbours[a]) {
-            if (seen[j]) continue;
-            seen[j] = 1;
-            seen_list.push_back(j);
-            if (loose[j]) {
-              next.push_back(j);
-              continue;
-            }
-            const double dx = pk.x[j] + u[3 * j] - xi, dy = pk.y[j] + u[3 * j + 1] - yi;
-            const double d = std::hypot(dx, dy);
-            const double w = d > 0 ? (fx * dx + fy * dy) / d : 0.0;
-            if (w <= 0) continue;
-            receivers.push_back(j);
-            weight.push_back(w);
-            wsum += w;
-          }
-        front.swap(next);
-      }
-      for (int j : seen_list) seen[j] = 0;
-      if (!(wsum > 0)) continue;
-      for (std::size_t k = 0; k < receivers.size(); ++k) {
-        const double share = weight[k] / wsum / scene.thickness;
-        m.f_ext[3 * receivers[k]] += share * fx;
-        m.f_ext[3 * receivers[k] + 1] += share * fy;
-      }
     }
   };
   if (r.in_situ_overstressed_bonds > 0) {

@@ -118,13 +118,6 @@ const common::Schema& scene_schema() {
              "independent of the confinement; but a bond can then fail while still in "
              "compression where a fracture relieves the confinement: measured on the "
              "chapter 3 scenes as a cloud of breaks around the fractures).");
-    s.choice("mechanics.loose_fluid_force", {"drop", "jammed"}, "drop",
-             "The fluid force on particles broken loose (no intact path to held rock). "
-             "drop: not applied (a free grain would be thrown). jammed: a loose piece of at "
-             "most 8 particles is wedged between fluid and rock and hands its fluid force "
-             "to the held neighbours ahead of it (Delaunay neighbours, through loose ones "
-             "up to 3 deep, weighted by the cosine to the force), so a pressure walled in "
-             "by loose grains still pushes the rock.");
     s.boolean("mechanics.calibrate_poisson", true,
               "Tune the beam shear ratio toward the Poisson ratio (where reachable).");
     auto& sr =
@@ -403,7 +396,6 @@ Scene from_config(const common::Config& c) {
   s.solver = c.string("mechanics.solver");
   s.calibrate_poisson = c.boolean("mechanics.calibrate_poisson");
   s.failure_from_in_situ = c.string("mechanics.failure_strain") == "induced";
-  s.loose_fluid_force_jammed = c.string("mechanics.loose_fluid_force") == "jammed";
   s.mech.shear_ratio = c.number("mechanics.shear_ratio");
   s.mech.wall_stiffness_factor = c.number("mechanics.wall_stiffness");
   s.calibration_strain = c.number("mechanics.calibration_strain");

@@ -49,7 +49,6 @@ struct Scene {
   double residual_aperture = 0;
   double flow_stale_factor = 0;           // FlowSolverOptions::stale_tolerance
   bool flow_voids_stay_open = false;      // voids opened in a step stay open until it ends
-  bool loose_fluid_force_jammed = false;  // mechanics.loose_fluid_force: jammed
   struct Injection {
     double x = 0, y = 0, rate = 0;  // m, m, m^3/s over the thickness
   };
