@@ -62,6 +62,13 @@
 // 3 428 s): medians 0.5 / 0.9 at 40 ft 5.3 / 18.6, 60 ft 5.3 / 7.0, 80 ft 4.1 / 7.7: the
 // margin FAILS AT 60 AND 80 FT (1.7, 3.6 deg) and the spacing trend FAILS FROM 60 TO 80 FT
 // (7.0 < 7.7); 40 ft holds both: the same failures as before (table in cases/ch3/README.md).
+// Remeasured 2026-12-21, thirteenth session, with the liquid cavitating (`fluid.cavitation`,
+// now the default; befe9cf's tree, `ctest -L slow -R TwoSimultaneous -V`, 1 575 s beside a
+// full-resolution run and a CI run): medians 0.5 / 0.9 at 40 ft 3.9 / 18.2, 60 ft 3.7 / 9.3,
+// 80 ft 2.8 / 8.0: PASSES, the margin by 14.3, 5.6 and 5.2 deg and the spacing trend 18.2 >
+// 9.3 > 8.0. Thin margins at 60 and 80 ft: per seed 11-15 the 0.9 values are 9.8, 5.0, 5.4,
+// 9.3, 11.0 (60 ft) and 5.9, 10.9, 8.0, 10.9, 6.2 (80 ft). The signed deviations still turn
+// either way (toward and away), so this is the anisotropy effect more than the repulsion.
 // Single-seed history (seed 11): passed at 40 and 60 ft and failed at 80 ft on 2026-12-17;
 // failed at every spacing after the loose-piece tether and burst rule (2026-12-18).
 #include <gtest/gtest.h>
