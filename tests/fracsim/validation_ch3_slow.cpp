@@ -297,6 +297,12 @@ TEST(Ch3, HighViscosityInitiatesMoreClustersWithShorterFractures) {
 // a CI run): seed 15 now pumps its second stage under both treatments; fixed / free per seed
 // 11-15, m: 20.76 / 4.66, 2.01 / 2.39, 5.15 / 0.27, 26.68 / 4.82, 7.49 / 33.37 -> medians
 // 7.49 / 4.66: PASSES by 2.83 m; per packing free is closer in 3, farther in 2.
+// Thirteenth session (the liquid cavitating, the default since; befe9cf's tree, `ctest -L
+// slow -R FreeTreatment -V`, 1 228 s beside a CI run): PASSES. Second tip to the first
+// cluster, fixed / free per seed: 11 31.48 / 19.37, 12 4.49 / 2.39, 14 33.28 / 4.82, 15
+// 2.72 / 1.86 m (free closer in all four); seed 13 ends at t = 120 s in stage 1 under both
+// (its first fracture reaches the container at (2.0, 3.7) m), no sample. Medians over four:
+// fixed 31.48, free 4.82 m.
 TEST(Ch3, FreeTreatmentBringsTheSecondSequentialFractureCloser) {
   auto distance = [](const std::string& name, long seed) -> double {
     const RunResult r = run_scene(name, seed);
