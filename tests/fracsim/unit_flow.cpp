@@ -473,9 +473,20 @@ TEST(FlowSolver, CavitationLeavesTheVolumeTheLiquidCannotFill) {
     }
   }
   // Half the cavity injected at the crack's first pore: a refilled stretch behind a front.
+  // The step is taken, rolled back to its start (pressures and cavities, as a coupled step
+  // redoes its flow solve) and taken again: the same answer.
   const int src = L.throat(crack.front()).a;
   s.set_injection(src, 0.5 * cavity / dt);
+  const std::vector<double> p_start = s.pressure(), cavity_start = s.cavity();
+  s.step(dt);
+  const std::vector<double> p_first = s.pressure(), cavity_first = s.cavity();
+  s.set_pressure(p_start, cavity_start);
+  EXPECT_NEAR(s.total_cavity(), cavity, 1e-6 * cavity);
   const StepStats s2 = s.step(dt);
+  for (int k = 0; k < L.pores(); ++k) {
+    EXPECT_NEAR(s.pressure()[k], p_first[k], 1e-9 * std::abs(pc));
+    EXPECT_NEAR(s.cavity()[k], cavity_first[k], 1e-9 * cavity);
+  }
   EXPECT_TRUE(s2.cavitation_settled);
   EXPECT_LT(s2.balance.relative_error(), fracpipe::tol::kMassBalance);
   EXPECT_NEAR(content(), -0.5 * cavity, 1e-6 * cavity);
