@@ -219,6 +219,13 @@ TEST(Ch3, TwoSimultaneousFracturesDeviateMoreAtLowAnisotropyAndCloseSpacing) {
 // per seed 11-15, clusters / mean length (m): 4 / 13.5 and 3 / 15.8, 2 / 24.5 and 2 / 23.4,
 // 1 / 45.2 and 3 / 12.2, 3 / 20.7 and 2 / 17.9, 3 / 16.4 and 3 / 16.4 -> medians 3 / 20.7
 // and 3 / 16.4 m: PASSES.
+// Thirteenth session (the liquid cavitating, the default since; befe9cf's tree, `ctest -L
+// slow -R HighViscosity -V`, 549 s beside a CI run): PASSES, BUT ONLY JUST. Per seed 11-15,
+// clusters / mean length, 10 cP: 3 / 15.7, 2 / 25.6, 1 / 50.8, 3 / 17.9, 3 / 16.4 m;
+// 800 cP: 3 / 15.7, 2 / 24.5, 1 / 56.2, 3 / 17.9, 3 / 16.4 m. Medians 3 / 17.87 m for both
+// (printed to the cm; the median run, seed 14, is shorter at 800 cP by less than that): three
+// of the five packings give the same count and lengths to 0.1 m at both viscosities, as the
+// fifth session's K_m analysis above expects at this resolution. Left as the issue states it.
 TEST(Ch3, HighViscosityInitiatesMoreClustersWithShorterFractures) {
   auto count = [](const std::string& name, long seed) {
     const RunResult r = run_scene(name, seed);
