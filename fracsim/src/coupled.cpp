@@ -1207,7 +1207,7 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
     total.cavity = cavity_total;
     r.cumulative_mass_balance_error = total.relative_error();
   }
-  r.cavity_volume = fs.total_cavity();
+  if (r.cavitated_pores_max > 0) r.effects.push_back("cavitation");  // it acted
   r.pore_x.resize(lat->pores());
   r.pore_y.resize(lat->pores());
   for (int k = 0; k < lat->pores(); ++k) {

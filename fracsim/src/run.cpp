@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <limits>
 #include <map>
+#include <numeric>
 #include <queue>
 
 #include <fmt/format.h>
@@ -538,11 +539,12 @@ RunResult simulate(const Scene& scene, const RunOptions& opt) {
       j["final_pore_pressure_max_Pa"] = *hi;
     }
     if (scene.cavitation)
-      j["cavitation"] = {{"pressure_Pa", scene.cavitation_pressure},
-                         {"final_cavity_m3", r.cavity_volume},
-                         {"max_cavitated_pores", r.cavitated_pores_max},
-                         {"flow_solves", r.cavitation_solves},
-                         {"unsettled_solves", r.cavitation_unsettled}};
+      j["cavitation"] = {
+          {"pressure_Pa", scene.cavitation_pressure},
+          {"final_cavity_m3", std::accumulate(r.pore_cavity.begin(), r.pore_cavity.end(), 0.0)},
+          {"max_cavitated_pores", r.cavitated_pores_max},
+          {"flow_solves", r.cavitation_solves},
+          {"unsettled_solves", r.cavitation_unsettled}};
     j["end_time_s"] = r.end_time;
     j["stop_reason"] = r.stop_reason.empty() ? "end of the scene's time" : r.stop_reason;
   }

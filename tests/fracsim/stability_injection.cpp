@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <numeric>
 #include <string>
 #include <utility>
 #include <vector>
@@ -262,7 +263,8 @@ TEST(Injection, CavitatingBurstKeepsThePressureFloor) {
   EXPECT_LE(r.max_mass_balance_error, 1e-8);
   EXPECT_LE(r.cumulative_mass_balance_error, 1e-8);
   EXPECT_GT(r.cavitated_pores_max, 0);  // the case this test is about
-  EXPECT_GT(r.cavity_volume, 0.0);
+  EXPECT_GT(std::accumulate(r.pore_cavity.begin(), r.pore_cavity.end(), 0.0), 0.0);
+  EXPECT_NE(std::find(r.effects.begin(), r.effects.end(), "cavitation"), r.effects.end());
   EXPECT_EQ(r.cavitation_unsettled, 0);
   ASSERT_EQ(r.pore_cavity.size(), r.pore_pressure.size());
   for (double v : r.pore_pressure) {
@@ -273,7 +275,8 @@ TEST(Injection, CavitatingBurstKeepsThePressureFloor) {
   for (double v : r.wellbores.at(0).pressure) ASSERT_TRUE(std::isfinite(v));
   std::printf(
       "%zu breaks, %ld bursts, %d pores cavitated at most, cavity %.3g m3, lowest p %.3g Pa\n",
-      r.events.size(), r.unstable_bursts, r.cavitated_pores_max, r.cavity_volume,
+      r.events.size(), r.unstable_bursts, r.cavitated_pores_max,
+      std::accumulate(r.pore_cavity.begin(), r.pore_cavity.end(), 0.0),
       *std::min_element(r.pore_pressure.begin(), r.pore_pressure.end()));
 }
 

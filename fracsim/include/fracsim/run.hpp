@@ -90,10 +90,8 @@ struct RunResult {
   long flow_extra_refinements = 0;  // exact-factor solves refined on for their balance
   long flow_update_fallbacks = 0;   // updated factors that gave non-finite pressures
   long coupling_fallbacks = 0;      // coupling passes where IQN-ILS fell back to relaxation
-  // fluid.cavitation: the unfilled volume at the end (m^3), the most pores cavitated at the
-  // end of a step, the flow solves the cavitated sets took, and solves whose set had not
-  // settled after the cap.
-  double cavity_volume = 0;
+  // fluid.cavitation: the most pores cavitated at the end of a step, the flow solves the
+  // cavitated sets took, and solves whose set had not settled after the cap.
   int cavitated_pores_max = 0;
   long cavitation_solves = 0, cavitation_unsettled = 0;
   double end_time = 0;
