@@ -22,18 +22,35 @@ from matplotlib.colors import LogNorm  # noqa: E402
 M = 1.0  # plot in metres
 
 
-def breakdown_pressures(run):
-    """name -> breakdown pressure (Pa) from RUN/summary.json, when it has them."""
+def read_summary(run):
+    """RUN/summary.json as a dict ({} when it is missing or unreadable)."""
     try:
         with open(os.path.join(run, "summary.json")) as s:
-            return {w["name"]: w["breakdown_pressure_Pa"] for w in json.load(s).get("wellbores", [])
-                    if w.get("breakdown_pressure_Pa")}
-    except (OSError, ValueError, KeyError):
+            return json.load(s)
+    except (OSError, ValueError):
         return {}
 
 
+def breakdown_pressures(summary):
+    """well name -> breakdown pressure (Pa), for the wells whose summary gives one."""
+    return {w["name"]: w["breakdown_pressure_Pa"] for w in summary.get("wellbores", [])
+            if w.get("breakdown_pressure_Pa")}
+
+
+def status_line(summary):
+    """How the run ended: time reached, breaks, and why it stopped (from summary.json)."""
+    if not summary:
+        return ""
+    text = f"t = {summary.get('end_time_s', 0):.4g} s, {summary.get('broken_bonds', 0)} breaks"
+    stop = summary.get("stop_reason", "")
+    if stop and stop != "end of the scene's time":
+        text += "; ended: " + stop
+    return text if len(text) <= 140 else text[:139] + "\u2026"
+
+
 def figure(run, out=None):
-    breakdown = breakdown_pressures(run)
+    summary = read_summary(run)
+    breakdown = breakdown_pressures(summary)
     with h5py.File(f"{run}/result.h5", "r") as f:
         x, y = f["particles/x"][:] / M, f["particles/y"][:] / M
         fr = f["fractures"]
@@ -47,7 +64,12 @@ def figure(run, out=None):
                                {c: g[f"clusters/{c}/rate"][:] for c in g.get("clusters", {})},
                                g["rate"][:])
         scene = f.attrs.get("scene", "")
-    fig, (a, b) = plt.subplots(1, 2, figsize=(12, 5.2), gridspec_kw={"width_ratios": [1, 1.2]})
+    has_clusters = any(cl for (_, _, cl, _) in wells.values())
+    fig = plt.figure(figsize=(12, 5.6))
+    grid = fig.add_gridspec(2 if has_clusters else 1, 2, width_ratios=[1, 1.2],
+                            height_ratios=[1.6, 1] if has_clusters else [1])
+    a = fig.add_subplot(grid[:, 0])
+    b = fig.add_subplot(grid[0, 1])
     a.scatter(x, y, s=0.3, c="0.8", linewidths=0)
     if len(seg):
         lc = LineCollection(seg, cmap="viridis", norm=LogNorm(ap.min(), max(ap.max(), ap.min() * 10)),
@@ -55,33 +77,44 @@ def figure(run, out=None):
         lc.set_array(ap)
         a.add_collection(lc)
         fig.colorbar(lc, ax=a, label="aperture (mm)")
+    # the perforations the fractures start from, numbered as the clusters are
+    for k, fracture in enumerate(summary.get("fractures", [])):
+        sx, sy = fracture.get("source_m", (None, None))
+        if sx is None:
+            continue
+        a.plot(sx / M, sy / M, "r^", ms=5)
+        a.annotate(str(fracture.get("perforation", k)).split(".")[-1].replace("cluster", "c"),
+                   (sx / M, sy / M), textcoords="offset points", xytext=(2, -9), fontsize=6,
+                   color="r")
     a.set_aspect("equal")
     a.set_xlabel("x, S_hmin direction (m)")
     a.set_ylabel("y, S_Hmax direction (m)")
-    a.set_title("fracture pattern")
+    a.set_title("fracture pattern (red: perforations)")
+    c2 = fig.add_subplot(grid[1, 1], sharex=b) if has_clusters else None
     for name, (t, p, cl, q) in wells.items():
-        b.plot(t / 60, p / 1e6, label=f"{name} pressure")
+        line, = b.plot(t / 60, p / 1e6, label=f"{name} pressure")
         # summary.json's breakdown pressure, at the sample nearest to it (else the peak)
         pb = breakdown.get(name)
         k = int(np.argmin(np.abs(p - pb))) if pb else int(np.argmax(p))
         pb = pb or p[k]
-        b.plot(t[k] / 60, pb / 1e6, "rv")
-        b.annotate(f"breakdown {pb / 1e6:.1f} MPa", (t[k] / 60, pb / 1e6),
-                   textcoords="offset points", xytext=(5, 5), fontsize=8)
-        if cl:
-            c2 = b.twinx()
-            for c, r in cl.items():
-                share = np.where(q > 0, r / np.where(q > 0, q, 1), 0)
-                c2.plot(t / 60, share, lw=0.8, ls="--", label=c)
-            c2.set_ylabel("share of the pump rate (dashed)")
-            c2.set_ylim(-0.05, 1.05)
-            c2.legend(loc="lower right", fontsize=7)
-    b.set_xlabel("time (min)")
+        b.plot(t[k] / 60, pb / 1e6, "v", color=line.get_color(), ms=7,
+               label=f"{name} breakdown {pb / 1e6:.1f} MPa")
+        for c, r in cl.items():
+            share = np.where(q > 0, r / np.where(q > 0, q, 1), 0)
+            c2.plot(t / 60, share, lw=0.8, label=c.replace("cluster", "c"))
     b.set_ylabel("wellbore pressure (MPa)")
-    b.legend(loc="upper left", fontsize=8)
+    b.legend(loc="lower right", fontsize=7)
     b.set_title("wellbore pressure")
+    if c2 is not None:
+        c2.set_ylabel("share of the pump rate")
+        c2.set_ylim(-0.05, 1.05)
+        c2.legend(loc="center right", fontsize=6, ncol=2)
+        c2.set_xlabel("time (min)")
+        plt.setp(b.get_xticklabels(), visible=False)
+    else:
+        b.set_xlabel("time (min)")
     first = scene.splitlines()[0] if scene else run
-    fig.suptitle(first.lstrip("# ")[:110], fontsize=9)
+    fig.suptitle(first.lstrip("# ")[:110] + "\n" + status_line(summary), fontsize=9)
     fig.tight_layout()
     out = out or f"{run}/figure.png"
     fig.savefig(out, dpi=110)
