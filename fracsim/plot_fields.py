@@ -97,6 +97,7 @@ def wellbore(f, summary, out):
     if "wellbore" not in f or not len(f["wellbore"]):
         return None
     breakdown = {w["name"]: w.get("breakdown_pressure_Pa") for w in summary.get("wellbores", [])}
+    breakdown_time = {w["name"]: w.get("breakdown_time_s") for w in summary.get("wellbores", [])}
     fig, ax = plt.subplots(figsize=(7.5, 4.3))
     q_ax = ax.twinx()
     for name, g in f["wellbore"].items():
@@ -104,7 +105,8 @@ def wellbore(f, summary, out):
         ax.plot(t, pw, color="tab:blue", lw=1.6, label=f"{name} pressure")
         pb = breakdown.get(name)
         if pb:
-            k = int(np.argmin(np.abs(pw - pb / MPA)))
+            tb = breakdown_time.get(name)
+            k = int(np.argmin(np.abs(t - tb))) if tb is not None else int(np.argmin(np.abs(pw - pb / MPA)))
             ax.plot(t[k], pb / MPA, "v", color="tab:red", ms=9)
             ax.axhline(pb / MPA, color="tab:red", lw=0.6, ls=":")
             ax.annotate(f"breakdown {pb / MPA:.2f} MPa (summary.json)", (t[k], pb / MPA),

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Figure of a fracsim run with wells: the fracture pattern over the particles, coloured by
 aperture, and the wellbore pressure (with each cluster's share of the rate) against time,
-breakdown marked at summary.json's breakdown pressure (the peak when there is none).
+breakdown marked where summary.json puts it (the peak when it gives none).
 
   fracsim/plot_fracsim.py RUN_DIR [RUN_DIR ...]      -> RUN_DIR/figure.png each
   fracsim/plot_fracsim.py RUN_DIR -o OUT.png         -> OUT.png
@@ -32,9 +32,10 @@ def read_summary(run):
 
 
 def breakdown_pressures(summary):
-    """well name -> breakdown pressure (Pa), for the wells whose summary gives one."""
-    return {w["name"]: w["breakdown_pressure_Pa"] for w in summary.get("wellbores", [])
-            if w.get("breakdown_pressure_Pa")}
+    """well name -> (breakdown pressure Pa, its time s or None), for the wells whose summary
+    gives one."""
+    return {w["name"]: (w["breakdown_pressure_Pa"], w.get("breakdown_time_s"))
+            for w in summary.get("wellbores", []) if w.get("breakdown_pressure_Pa")}
 
 
 def status_line(summary):
@@ -93,9 +94,13 @@ def figure(run, out=None):
     c2 = fig.add_subplot(grid[1, 1], sharex=b) if has_clusters else None
     for name, (t, p, cl, q) in wells.items():
         line, = b.plot(t / 60, p / 1e6, label=f"{name} pressure")
-        # summary.json's breakdown pressure, at the sample nearest to it (else the peak)
-        pb = breakdown.get(name)
-        k = int(np.argmin(np.abs(p - pb))) if pb else int(np.argmax(p))
+        # summary.json's breakdown, at its time (older summaries: the sample nearest to its
+        # pressure; none: the peak)
+        pb, tb = breakdown.get(name, (None, None))
+        if pb and tb is not None:
+            k = int(np.argmin(np.abs(t - tb)))
+        else:
+            k = int(np.argmin(np.abs(p - pb))) if pb else int(np.argmax(p))
         pb = pb or p[k]
         b.plot(t[k] / 60, pb / 1e6, "v", color=line.get_color(), ms=7,
                label=f"{name} breakdown {pb / 1e6:.1f} MPa")

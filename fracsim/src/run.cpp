@@ -297,6 +297,22 @@ nlohmann::json fracture_summary(const Scene& scene, const RunResult& r, const Mo
 
 }  // namespace detail
 
+Breakdown find_breakdown(const std::vector<double>& time, const std::vector<double>& pressure,
+                         double drop) {
+  Breakdown b;
+  if (pressure.empty()) return b;
+  for (std::size_t k = 0; k < pressure.size(); ++k) {
+    if (pressure[k] > pressure[b.index]) b.index = k;
+    if (pressure[k] < (1.0 - drop) * pressure[b.index]) {
+      b.fell = true;
+      break;
+    }
+  }
+  b.pressure = pressure[b.index];
+  b.time = b.index < time.size() ? time[b.index] : 0.0;
+  return b;
+}
+
 RunResult simulate(const Scene& scene, const RunOptions& opt) {
   RunResult r;
   common::PhaseTimer timer;
@@ -502,8 +518,11 @@ RunResult simulate(const Scene& scene, const RunOptions& opt) {
   for (const WellboreSeries& w : r.wellbores) {
     const double peak =
         w.pressure.empty() ? 0.0 : *std::max_element(w.pressure.begin(), w.pressure.end());
+    const Breakdown bd = find_breakdown(w.time, w.pressure);
     j["wellbores"].push_back({{"name", w.name},
-                              {"breakdown_pressure_Pa", peak},
+                              {"breakdown_pressure_Pa", bd.pressure},
+                              {"breakdown_time_s", bd.time},
+                              {"peak_pressure_Pa", peak},
                               {"final_pressure_Pa", w.pressure.empty() ? 0.0 : w.pressure.back()},
                               {"injected_volume_m3", w.injected}});
     nlohmann::json& jw = j["wellbores"].back();

@@ -43,6 +43,18 @@ struct WellboreSeries {
   std::vector<std::vector<double>> cluster_rate;  // [cluster][step]
 };
 
+// The formation's breakdown in a wellbore pressure series: the first peak from which the
+// pressure then falls by at least `drop` of it (the rock gave way and the fracture took the
+// fluid), or the largest pressure when it never falls so. A later peak, e.g. a pocket of
+// crushed rock pumped up after the fracture ran, is not the breakdown.
+struct Breakdown {
+  double pressure = 0, time = 0;
+  std::size_t index = 0;  // the sample
+  bool fell = false;      // whether the pressure fell from it by `drop` (else: the peak)
+};
+Breakdown find_breakdown(const std::vector<double>& time, const std::vector<double>& pressure,
+                         double drop = 0.05);
+
 // Where fractures start: an injection point or a perforation cluster (summary per source).
 struct FractureSource {
   std::string name;
