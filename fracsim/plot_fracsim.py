@@ -1,7 +1,9 @@
 #!/usr/bin/python3
 """Figure of a fracsim run with wells: the fracture pattern over the particles, coloured by
 aperture, and the wellbore pressure (with each cluster's share of the rate) against time,
-breakdown marked where summary.json puts it (the peak when it gives none).
+steps whose flow-mechanics coupling ended unconverged circled, each cluster's own pressure
+dotted when the rate is split equally (they then differ),
+breakdown marked where summary.json puts it.
 
   fracsim/plot_fracsim.py RUN_DIR [RUN_DIR ...]      -> RUN_DIR/figure.png each
   fracsim/plot_fracsim.py RUN_DIR -o OUT.png         -> OUT.png
@@ -38,6 +40,18 @@ def breakdown_pressures(summary):
             for w in summary.get("wellbores", []) if w.get("breakdown_pressure_Pa")}
 
 
+def first_peak(p, drop=0.05):
+    """Index of the breakdown by fracsim's rule (find_breakdown): the first peak the pressure
+    falls from by `drop`, else the largest. For summaries written before breakdown_time_s,
+    whose breakdown_pressure_Pa was the series' largest pressure."""
+    k = 0
+    for i in range(len(p)):
+        k = i if p[i] > p[k] else k
+        if p[i] < (1 - drop) * p[k]:
+            break
+    return k
+
+
 def status_line(summary):
     """How the run ended: time reached, breaks, and why it stopped (from summary.json)."""
     if not summary:
@@ -58,12 +72,21 @@ def figure(run, out=None):
         seg = np.stack([np.stack([fr["x0"][:], fr["y0"][:]], 1),
                         np.stack([fr["x1"][:], fr["y1"][:]], 1)], 1) / M
         ap = np.maximum(fr["aperture"][:], 1e-7) * 1e3
-        wells = {}
+        wells, unconverged, cluster_pressure = {}, {}, {}
         if "wellbore" in f:
             for name, g in f["wellbore"].items():
                 wells[name] = (g["time"][:], g["pressure"][:],
                                {c: g[f"clusters/{c}/rate"][:] for c in g.get("clusters", {})},
                                g["rate"][:])
+                # steps whose coupling ended unconverged, and (rate_split: equal) each
+                # cluster's own pressure; files written before these existed have neither
+                if "unconverged_rounds" in g:
+                    unconverged[name] = g["unconverged_rounds"][:] > 0
+                cp = {c: g[f"clusters/{c}/pressure"][:] for c in g.get("clusters", {})
+                      if "pressure" in g[f"clusters/{c}"]}
+                if cp and any(np.max(np.abs(v - g["pressure"][:])) > 1e-6 * np.max(np.abs(v))
+                              for v in cp.values()):
+                    cluster_pressure[name] = cp
         scene = f.attrs.get("scene", "")
     has_clusters = any(cl for (_, _, cl, _) in wells.values())
     fig = plt.figure(figsize=(12, 5.6))
@@ -94,14 +117,16 @@ def figure(run, out=None):
     c2 = fig.add_subplot(grid[1, 1], sharex=b) if has_clusters else None
     for name, (t, p, cl, q) in wells.items():
         line, = b.plot(t / 60, p / 1e6, label=f"{name} pressure")
-        # summary.json's breakdown, at its time (older summaries: the sample nearest to its
-        # pressure; none: the peak)
+        for c, pc in cluster_pressure.get(name, {}).items():
+            b.plot(t / 60, pc / 1e6, lw=0.7, ls=":", label=c.replace("cluster", "c"))
+        bad = unconverged.get(name)
+        if bad is not None and bad.any():
+            b.plot(t[bad] / 60, p[bad] / 1e6, "o", mfc="none", mec="0.4", ms=5,
+                   label=f"coupling unconverged ({bad.sum()} of {len(bad)} steps)")
+        # summary.json's breakdown at its time (older summaries: fracsim's rule on the series)
         pb, tb = breakdown.get(name, (None, None))
-        if pb and tb is not None:
-            k = int(np.argmin(np.abs(t - tb)))
-        else:
-            k = int(np.argmin(np.abs(p - pb))) if pb else int(np.argmax(p))
-        pb = pb or p[k]
+        k = int(np.argmin(np.abs(t - tb))) if pb and tb is not None else first_peak(p)
+        pb = p[k] if tb is None else pb
         b.plot(t[k] / 60, pb / 1e6, "v", color=line.get_color(), ms=7,
                label=f"{name} breakdown {pb / 1e6:.1f} MPa")
         for c, r in cl.items():

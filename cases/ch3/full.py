@@ -13,7 +13,7 @@ the step under way and writes the steps it accepted, its stop_reason saying "int
 its wall time OUT_DIR/<scene>.wall. Then fracsim/plot_fracsim.py draws OUT_DIR/<scene>/
 figure.png, and OUT_DIR/full.md gets one row per run: wall time, time reached, breaks,
 clusters initiated (a fracture of at least 3 broken bonds), fracture lengths and tip
-deviations from S_Hmax, breakdown pressure, mass-balance error and why the run ended.
+deviations from S_Hmax, breakdown and peak wellbore pressure, mass-balance error and why the run ended.
 --figures DIR also stores each figure as DIR/<scene>.png with 256 colours (Pillow), the way
 docs/figures keeps them small.
 """
@@ -31,7 +31,7 @@ from concurrent.futures import ThreadPoolExecutor
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
 sys.path.insert(0, os.path.join(ROOT, "fracsim"))
-from plot_fracsim import figure  # noqa: E402
+from plot_fracsim import figure, first_peak  # noqa: E402
 
 
 def run(fracsim, scene, run_dir, timeout):
@@ -60,6 +60,18 @@ def run(fracsim, scene, run_dir, timeout):
     return f"{name}: {wall:.0f} s"
 
 
+def breakdown_and_peak(run_dir, w):
+    """(breakdown, peak) pressure in Pa of wellbore summary `w`. Summaries written before
+    breakdown_time_s existed called the series' peak the breakdown: for them the breakdown
+    is found in result.h5 by fracsim's rule (plot_fracsim.first_peak)."""
+    if "breakdown_time_s" in w:
+        return w["breakdown_pressure_Pa"], w.get("peak_pressure_Pa", w["breakdown_pressure_Pa"])
+    import h5py
+    with h5py.File(os.path.join(run_dir, "result.h5"), "r") as f:
+        p = f[f"wellbore/{w['name']}/pressure"][:]
+    return p[first_peak(p)], p.max()
+
+
 def row(run_dir):
     """One markdown table row from a finished run's summary.json."""
     name = os.path.basename(run_dir)
@@ -70,8 +82,8 @@ def row(run_dir):
     grown = [f for f in fr if f["broken_bonds"] >= 3]
     lengths = ", ".join(f"{f['length_m']:.1f}" for f in fr)
     devs = ", ".join(f"{f['tip_deviation_deg']:.1f}" for f in grown) or "-"
-    breakdown = ", ".join(f"{w['breakdown_pressure_Pa'] / 1e6:.1f}" for w in s["wellbores"]
-                          if w.get("breakdown_pressure_Pa")) or "-"
+    breakdown = ", ".join("{:.1f} / {:.1f}".format(*(v / 1e6 for v in breakdown_and_peak(run_dir, w)))
+                          for w in s["wellbores"] if w.get("breakdown_pressure_Pa")) or "-"
     stop = s.get("stop_reason") or "end of the scene's time"
     return (f"| {name} | {wall / 60:.1f} | {s['end_time_s']:.1f} | {s['broken_bonds']} | "
             f"{len(grown)} of {len(fr)} | {lengths} | {devs} | {breakdown} | "
@@ -118,7 +130,7 @@ def main():
         f.write(f"fracsim {', '.join(versions)} on {platform.node()}, {os.cpu_count()} cores, "
                 f"--jobs {a.jobs}, --timeout {a.timeout}\n\n")
         f.write("| scene | wall min | t reached s | breaks | initiated | lengths m | "
-                "tip deviations deg | breakdown MPa | balance | ended |\n")
+                "tip deviations deg | breakdown / peak MPa | balance | ended |\n")
         f.write("|---|---|---|---|---|---|---|---|---|---|\n")
         f.write("\n".join(rows) + "\n")
     print(os.path.join(a.out, "full.md"))

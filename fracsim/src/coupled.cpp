@@ -343,6 +343,7 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
       const std::string name = fmt::format("{}.cluster{}", w.name, c);
       series.cluster_names.push_back(name);
       series.cluster_rate.emplace_back();
+      series.cluster_pressure.emplace_back();
       r.sources.push_back({name, cl.x, cl.y});
       wr.clusters.push_back(std::move(crt));
     }
@@ -1134,6 +1135,7 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
       WellboreSeries& w = r.wellbores[k];
       w.time.push_back(t);
       w.pressure.push_back(fs.pressure()[source_pores[k]]);
+      w.unconverged_rounds.push_back(static_cast<std::int32_t>(unconverged));
       w.rate.push_back(scene.injections[k].rate);
       w.injected += scene.injections[k].rate * dt;
     }
@@ -1142,11 +1144,13 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
       const double rate = wr.stage >= 0 ? wr.w->stages[wr.stage].rate : 0.0;
       w.time.push_back(t);
       w.pressure.push_back(well_pressure(wr));
+      w.unconverged_rounds.push_back(static_cast<std::int32_t>(unconverged));
       w.rate.push_back(rate);
       w.injected += rate * dt;
       for (std::size_t c = 0; c < wr.clusters.size(); ++c) {
         const ClusterRt& cl = wr.clusters[c];
         w.cluster_rate[c].push_back(cl.stage == wr.stage ? cl.taken : 0.0);
+        w.cluster_pressure[c].push_back(fs.pressure()[cl.pores.front()]);
       }
     }
     if (scene.snapshot_every > 0 && step % scene.snapshot_every == 0) {

@@ -197,12 +197,15 @@ void write_outputs(const Scene& scene, const RunResult& r, const std::string& h5
     h.write(g + "/time", w.time);
     h.write(g + "/pressure", w.pressure);
     h.write(g + "/rate", w.rate);
+    h.write(g + "/unconverged_rounds", w.unconverged_rounds);
     h.attribute(g, "x", w.x);
     h.attribute(g, "y", w.y);
     h.attribute(g, "injected_volume_m3", w.injected);
-    for (std::size_t c = 0; c < w.cluster_names.size(); ++c)
-      h.write(g + "/clusters/" + w.cluster_names[c].substr(w.name.size() + 1) + "/rate",
-              w.cluster_rate[c]);
+    for (std::size_t c = 0; c < w.cluster_names.size(); ++c) {
+      const std::string cg = g + "/clusters/" + w.cluster_names[c].substr(w.name.size() + 1);
+      h.write(cg + "/rate", w.cluster_rate[c]);
+      h.write(cg + "/pressure", w.cluster_pressure[c]);
+    }
   }
   for (std::size_t c = 0; c < r.cracks.size(); ++c) {
     const CrackResult& cr = r.cracks[c];

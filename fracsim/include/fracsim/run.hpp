@@ -3,6 +3,7 @@
 // calibration -> in-situ stress -> cracks -> load steps of equilibrate-and-break), each
 // timed, then the output folder (result.h5, result.xdmf, summary.json).
 #include <array>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -36,11 +37,16 @@ struct WellboreSeries {
   std::string name;
   double x = 0, y = 0;
   std::vector<double> time, pressure, rate;  // s, Pa (pore pressure at the source), m^3/s
-  double injected = 0;                       // m^3
+  // Per step: how many of its coupling rounds ended above flow.coupling.tolerance (at their
+  // best iterate). Such a step's pressure answers displacements the fluid did not balance,
+  // and can spike (measured: 368 MPa for one step amid 60 MPa, 41 213 discs).
+  std::vector<std::int32_t> unconverged_rounds;
+  double injected = 0;  // m^3
   // Wells with clusters: what each cluster took (m^3/s per step; the split of the pump
   // rate, from the solve) and its name.
   std::vector<std::string> cluster_names;
-  std::vector<std::vector<double>> cluster_rate;  // [cluster][step]
+  std::vector<std::vector<double>> cluster_rate;      // [cluster][step]
+  std::vector<std::vector<double>> cluster_pressure;  // [cluster][step], Pa at its perforation
 };
 
 // The formation's breakdown in a wellbore pressure series: the first peak from which the
