@@ -11,6 +11,7 @@ breakdown marked where summary.json puts it.
 import json
 import os
 import sys
+import textwrap
 
 import h5py
 import matplotlib
@@ -144,7 +145,8 @@ def figure(run, out=None):
     else:
         b.set_xlabel("time (min)")
     first = scene.splitlines()[0] if scene else run
-    fig.suptitle(first.lstrip("# ")[:110] + "\n" + status_line(summary), fontsize=9)
+    title = textwrap.wrap(first.lstrip("# "), 120)[:2] + [status_line(summary)]
+    fig.suptitle("\n".join(t for t in title if t), fontsize=9)
     fig.tight_layout()
     out = out or f"{run}/figure.png"
     fig.savefig(out, dpi=110)
