@@ -55,8 +55,10 @@ def run(fracsim, scene, run_dir, timeout):
     wall = time.monotonic() - t0
     with open(run_dir + ".wall", "w") as f:
         f.write(f"{wall:.1f}\n")
-    if rc != 0 or not os.path.exists(os.path.join(run_dir, "summary.json")):
+    if not os.path.exists(os.path.join(run_dir, "summary.json")):
         return f"{name}: fracsim exited {rc} after {wall:.0f} s, no summary; log {run_dir}.log"
+    if rc != 0:  # 128 + 15 after SIGTERM: the outputs hold the accepted steps
+        return f"{name}: interrupted after {wall:.0f} s (exit {rc}), the accepted steps written"
     return f"{name}: {wall:.0f} s"
 
 
