@@ -1,6 +1,10 @@
 // fracsim: thin main. Parses the command line, calls the library, reports errors
 // (exit 2: invalid input, exit 1: failure while running, 128 + signal: stopped by SIGINT or
 // SIGTERM after writing the steps accepted so far).
+#include <time.h>
+#include <unistd.h>
+
+#include <atomic>
 #include <csignal>
 #include <iostream>
 
@@ -15,10 +19,27 @@
 #include "fracsim/scene.hpp"
 
 // SIGINT and SIGTERM (a Slurm time limit sends SIGTERM, then SIGKILL after KillWait): the
-// first asks the run to stop and write what it has (fracsim::request_stop); the handler
-// resets itself, so a second signal ends the process at once.
+// first asks the run to stop and write what it has (fracsim::request_stop). A repeat within
+// kRepeatWindowNs of the first is the same request: coreutils `timeout` signals the command
+// and then its whole process group, so the command gets its signal twice at once (measured:
+// with the handler reset by the first, `timeout -s TERM 4 fracsim run ...` lost every output
+// in 1 of 6 runs, and a 12-minute full-resolution run lost its). A signal after that window
+// ends the process at once, as a user pressing Ctrl-C again expects. Async-signal-safe:
+// clock_gettime, a lock-free atomic and _exit.
+constexpr long long kRepeatWindowNs = 2'000'000'000LL;
+std::atomic<long long> first_stop_ns{0};
+static_assert(std::atomic<long long>::is_always_lock_free);
+
 extern "C" void on_stop_signal(int sig) {
-  fracsim::request_stop(sig);
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  const long long now = static_cast<long long>(ts.tv_sec) * 1'000'000'000LL + ts.tv_nsec + 1;
+  long long first = 0;
+  if (first_stop_ns.compare_exchange_strong(first, now)) {
+    fracsim::request_stop(sig);
+    return;
+  }
+  if (now - first >= kRepeatWindowNs) _exit(128 + sig);
 }
 
 void install_stop_handlers() {
@@ -29,7 +50,7 @@ void install_stop_handlers() {
     struct sigaction sa {};
     sa.sa_handler = on_stop_signal;
     sigemptyset(&sa.sa_mask);
-    sa.sa_flags = SA_RESETHAND | SA_RESTART;
+    sa.sa_flags = SA_RESTART;
     sigaction(sig, &sa, nullptr);
   }
 }

@@ -1,6 +1,7 @@
 // `fracsim run` stopped by SIGTERM (what a Slurm time limit sends before SIGKILL): the run
 // rolls back the step under way, writes result.h5, result.xdmf and summary.json of the steps
-// accepted before, says so in stop_reason, and exits 128 + 15. A long KGD run (kgd_small.yaml
+// accepted before, says so in stop_reason, and exits 128 + 15, also when the signal comes
+// twice at once. A long KGD run (kgd_small.yaml
 // to 2 000 s in 1 s steps, about a minute here) is signalled once its time steps have begun.
 #include <signal.h>
 
@@ -28,10 +29,10 @@ std::string read_all(const fs::path& p) {
   return std::string(std::istreambuf_iterator<char>(f), {});
 }
 
-}  // namespace
-
-TEST(Interrupt, SigtermWritesTheAcceptedStepsAndExits143) {
-  const fs::path dir = fs::path(FRACPIPE_BINARY_DIR) / "test-tmp" / "integration_interrupt";
+// Starts the long KGD run into test-tmp/integration_interrupt/TAG, sends SIGTERM `signals`
+// times 1 ms apart once its time steps run, and checks the interrupted run's outputs.
+void interrupt_and_check(const std::string& tag, int signals) {
+  const fs::path dir = fs::path(FRACPIPE_BINARY_DIR) / "test-tmp" / "integration_interrupt" / tag;
   fs::remove_all(dir);
   fs::create_directories(dir);
   std::string text = read_all(FRACPIPE_SOURCE_DIR "/cases/verification/kgd_small.yaml");
@@ -55,6 +56,10 @@ TEST(Interrupt, SigtermWritesTheAcceptedStepsAndExits143) {
   std::this_thread::sleep_for(std::chrono::milliseconds(500));
   ASSERT_EQ(::kill(pid, SIGTERM), 0);
   const auto signalled = std::chrono::steady_clock::now();
+  for (int k = 1; k < signals; ++k) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    ::kill(pid, SIGTERM);  // may find it gone
+  }
   const int code = common::wait_program(pid);
   const double wait_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - signalled).count();
@@ -74,6 +79,19 @@ TEST(Interrupt, SigtermWritesTheAcceptedStepsAndExits143) {
   EXPECT_GE(end, 0.0);
   EXPECT_LT(end, 2000.0);
   EXPECT_LE(s.at("mass_balance_relative_error").get<double>(), 1e-8);
-  std::printf("stopped %.3f s after SIGTERM at t = %.1f s of 2000 s: %s\n", wait_s, end,
-              reason.c_str());
+  std::printf("%d SIGTERM: stopped %.3f s after the first at t = %.1f s of 2000 s: %s\n", signals,
+              wait_s, end, reason.c_str());
+}
+
+}  // namespace
+
+TEST(Interrupt, SigtermWritesTheAcceptedStepsAndExits143) {
+  interrupt_and_check("once", 1);
+}
+
+// coreutils `timeout` signals the command and then its process group: two SIGTERMs at once.
+// They are one request (a repeat within 2 s of the first); before, the first handler reset
+// itself and the second killed the run without outputs (1 of 6 runs under `timeout`).
+TEST(Interrupt, TwoSigtermsAtOnceAreOneRequest) {
+  interrupt_and_check("twice", 2);
 }
