@@ -9,8 +9,9 @@
 // - at least one cluster initiates a fracture (3 or more broken bonds: a single break at a
 //   perforation is not a fracture);
 // - summary.json's effects name the wellbore completion the scene asks for (and only it), and
-//   the cavitation block is there when the liquid cavitated;
-// - the figure is drawn (exit 0, a PNG of more than 20 kB: an empty axes is ~15 kB).
+//   with the liquid cavitating, no pore ends below the cavitation pressure (1 kPa slack);
+// - the figure is drawn (exit 0, a PNG of more than 60 kB: the same three axes with nothing
+//   in them measured 20.5 kB, the scenes' figures 108-110 kB).
 // The trends between scenes are the slow test's (validation_ch3_slow.cpp, 10 303 discs).
 #include <fcntl.h>
 #include <spawn.h>
@@ -108,8 +109,10 @@ TEST_P(Ch3Scene, RunsToItsEndConservesFluidAndDrawsItsFigure) {
   EXPECT_EQ(has("open_hole_wellbore"), open_hole) << name;
   EXPECT_EQ(has("cemented_wellbore"), text.find("completion: cemented") != std::string::npos)
       << name;
-  if (has("cavitation")) {
-    EXPECT_TRUE(s.contains("cavitation")) << name;
+  if (s.contains("cavitation")) {  // fluid.cavitation on (the default): the floor holds
+    EXPECT_GE(s.at("final_pore_pressure_min_Pa").get<double>(),
+              s.at("cavitation").at("pressure_Pa").get<double>() - 1e3)
+        << name;
   }
 
   const fs::path png = dir / "figure.png";
@@ -118,7 +121,7 @@ TEST_P(Ch3Scene, RunsToItsEndConservesFluidAndDrawsItsFigure) {
       dir / "plot.log", dir / "plot.log", {{"PYTHONDONTWRITEBYTECODE", "1"}});
   ASSERT_EQ(prc, 0) << name << ": plot_fracsim.py failed:\n" << slurp(dir / "plot.log");
   ASSERT_TRUE(fs::exists(png)) << name;
-  EXPECT_GT(fs::file_size(png), 20u * 1024u) << name;
+  EXPECT_GT(fs::file_size(png), 60u * 1024u) << name;
   fs::remove_all(out);  // ~5 MB a scene; the log and the figure stay
 }
 
