@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """Toughness-dominated KGD over several packings (docs/verification.md, issue 3).
 
-Usage: kgd_seeds.py OUT [--seeds 3,4,5,6,7] [--jobs 2] [--kic 10.82e6] [--scene F] [--fracsim BIN]
+Usage: kgd_seeds.py OUT [--seeds 3,4,5,6,7] [--jobs 2] [--kic 10.82e6 | --growth] [--scene F]
+                     [--fracsim BIN]
 
 Runs `fracsim run` on cases/verification/kgd.yaml with each seed (OUT/seed<N>/; a finished
 run is not redone), then compares each run and the mean over the runs with
@@ -11,6 +12,11 @@ p: the source pore's pressure. The window is 2 a0 <= a_exact(V) <= W/8, sampled 
 (each run's state at a volume: its last accepted step at or before it). Also prints
 K_eff = p sqrt(pi a) at the steps where bonds broke (the lattice's growth resistance).
 Writes OUT/kgd_seeds.csv (one row per run and volume) and prints the tables.
+
+--growth: K_Ic is the growth toughness K_R instead, measured first by the dry growth test
+(cases/verification/kgd_growth.yaml, OUT/growth<N>/, same seeds and so the same packings):
+K = 2 p sqrt(a / pi) asin(a0 / a) at each advance, pooled over the advances in the window
+(2 a0 <= a < W/8), as tests/fracsim/verification_kgd_slow.cpp does.
 """
 import argparse
 import concurrent.futures as cf
@@ -48,6 +54,39 @@ def run(fracsim, scene_text, seed, out):
     return d
 
 
+def growth(fracsim, seed, out):
+    """(a before, K) at each advance of the dry growth test (kgd_growth.yaml) with `seed`."""
+    text = open(os.path.join(HERE, "kgd_growth.yaml")).read()
+    sc = yaml.safe_load(text)
+    a0 = qty(sc["cracks"][0]["length"]) / 2
+    xc = qty(sc["cracks"][0]["center"][0])
+    value, unit = str(sc["cracks"][0]["pressure"]).split()
+    pmax = float(value) * {"Pa": 1.0, "kPa": 1e3, "MPa": 1e6, "GPa": 1e9}[unit]
+    d = os.path.join(out, f"growth{seed}")
+    if not os.path.exists(os.path.join(d, "summary.json")):
+        os.makedirs(d, exist_ok=True)
+        scene = os.path.join(d, "scene.yaml")
+        with open(scene, "w") as f:
+            f.write(re.sub(r"(?m)^seed: [0-9]+", f"seed: {seed}", text))
+        log = os.path.join(d, "log.txt")
+        with open(log, "w") as lf:
+            rc = subprocess.call([fracsim, "run", scene, "--out", d, "--quiet"], stdout=lf,
+                                 stderr=lf)
+        if rc != 0:
+            sys.exit(f"kgd_seeds: growth test seed {seed} failed (exit {rc}); its log: {log}")
+    f = h5py.File(os.path.join(d, "result.h5"), "r")
+    t = f["events/time"][:]
+    x = f["events/x"][:]
+    order = np.argsort(t, kind="stable")
+    t, x = t[order], x[order]
+    lo, hi, out_ = xc - a0, xc + a0, []
+    for tk in np.unique(t):
+        a = 0.5 * (hi - lo)
+        out_.append((a, 2 * pmax * tk * np.sqrt(a / np.pi) * np.arcsin(min(1.0, a0 / a))))
+        lo, hi = min(lo, x[t == tk].min()), max(hi, x[t == tk].max())
+    return np.array(out_).reshape(-1, 2)
+
+
 def state(d, a0, xc):
     """(V, a, p, broke) per accepted step of one run."""
     s = json.load(open(os.path.join(d, "summary.json")))
@@ -78,6 +117,8 @@ def main():
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--kic", type=float, default=10.82e6,
                     help="K_Ic in Pa m^0.5 (the notch test's mean, docs/verification.md)")
+    ap.add_argument("--growth", action="store_true",
+                    help="use the growth toughness of the dry growth test (kgd_growth.yaml)")
     ap.add_argument("--scene", default=os.path.join(HERE, "kgd.yaml"))
     ap.add_argument("--fracsim", default=os.path.join(ROOT, "build/fracsim/fracsim"))
     o = ap.parse_args()
@@ -92,6 +133,15 @@ def main():
     with cf.ThreadPoolExecutor(o.jobs) as ex:
         dirs = list(ex.map(lambda sd: run(o.fracsim, text, sd, o.out), seeds))
     runs = [state(d, a0, xc) for d in dirs]
+    if o.growth:
+        with cf.ThreadPoolExecutor(o.jobs) as ex:
+            adv = list(ex.map(lambda sd: growth(o.fracsim, sd, o.out), seeds))
+        pooled = np.concatenate([g[(g[:, 0] >= 2 * a0) & (g[:, 0] < W / 8), 1] for g in adv])
+        if len(pooled) == 0:
+            sys.exit("kgd_seeds: the growth tests made no advance in the window")
+        o.kic = pooled.mean()
+        print(f"growth toughness K_R {o.kic / 1e6:.4g} MPa m^0.5 (sd {pooled.std() / 1e6:.3g}) "
+              f"over {len(pooled)} advances with {2 * a0:g} <= a < {W / 8:g} m, seeds {o.seeds}")
     Ep = np.mean([r[0]["elastic"]["plane_strain_modulus_Pa"] for r in runs])
     Gc = o.kic**2 / Ep
     a_th = lambda V: np.cbrt(Ep * V * V / (4 * np.pi * Gc))

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
@@ -67,6 +68,47 @@ inline KicRun measure_kic(const std::string& scene, double a, int seed, double k
   return k;
 }
 
+// The growth test `scene` (cases/verification/kgd_growth.yaml) with `seed`: a dry notch of
+// half-length a0 whose faces carry a ramped pressure, the grown crack none, so the crack
+// advances stably. For each load step that broke bonds: a, the half-length before the step
+// (half the x-extent of the notch and the bonds broken in earlier steps), and
+// K = 2 p sqrt(a / pi) asin(a0 / a), p the step's pressure (LEFM, a crack loaded over
+// |x| < a0).
+struct GrowthRun {
+  int seed = 0;
+  std::size_t particles = 0, breaks = 0;
+  std::vector<double> a, k;  // one entry per advance
+};
+
+inline GrowthRun measure_growth_toughness(const std::string& scene, int seed) {
+  std::string text = common::read_file(scene);
+  text = replace_line(text, "seed:", fmt::format("seed: {}", seed));
+  const fracsim::Scene s = fracsim::parse_scene(text, scene);
+  fracsim::RunOptions o;
+  o.cache_dir = "-";
+  o.quiet = true;
+  const fracsim::RunResult r = fracsim::simulate(s, o);
+  GrowthRun g;
+  g.seed = seed;
+  g.particles = r.packing.size();
+  g.breaks = r.events.size();
+  const fracsim::Crack& c = s.cracks.at(0);
+  const double a0 = c.half_length;
+  std::vector<fracsim::Event> ev = r.events;
+  std::stable_sort(ev.begin(), ev.end(),
+                   [](const auto& x, const auto& y) { return x.time < y.time; });
+  double lo = c.cx - a0, hi = c.cx + a0;
+  for (std::size_t k = 0; k < ev.size();) {
+    const double a = 0.5 * (hi - lo), p = c.pressure * ev[k].time;  // time: the load fraction
+    g.a.push_back(a);
+    g.k.push_back(2 * p * std::sqrt(a / M_PI) * std::asin(std::min(1.0, a0 / a)));
+    const double t = ev[k].time;
+    for (; k < ev.size() && ev[k].time == t; ++k)
+      lo = std::min(lo, ev[k].x), hi = std::max(hi, ev[k].x);
+  }
+  return g;
+}
+
 struct Comparison {
   double E_prime = 0, K_m = 0;
   int compared = 0;
@@ -78,7 +120,8 @@ struct Comparison {
 // pressure; V = rate x t / thickness. The window: a >= 2 a0 (much longer than the notch) and
 // a <= W / 8 (the walls >= 4 a away; the Sneddon study measured 6-10% too small openings at
 // 4 a, docs/verification.md). Prints every step.
-inline Comparison compare(const fracsim::Scene& s, const fracsim::RunResult& r, double kic) {
+inline Comparison compare(const fracsim::Scene& s, const fracsim::RunResult& r, double kic,
+                          bool print_steps = true) {
   Comparison c;
   const double Ep = r.calibration.measured.plane_strain_modulus, Gc = kic * kic / Ep;
   const double Q0 = s.injections[0].rate / s.thickness, mu = s.viscosity;
@@ -105,14 +148,16 @@ inline Comparison compare(const fracsim::Scene& s, const fracsim::RunResult& r, 
     const bool in = a >= 2 * a0 && a <= W / 8;
     const bool broke = upto > seen;
     seen = upto;
-    std::printf("%s K_eff = p sqrt(pi a) %.3g MPa m^0.5, V_Sneddon / V %.3f\n",
-                broke ? "break step" : "arrested  ", w.pressure[k] * std::sqrt(M_PI * a) / 1e6,
-                2 * M_PI * w.pressure[k] * a * a / Ep / V);
-    std::printf(
-        "t %7.1f s V %.3e m^2: a %.3f m (exact %.3f, %+5.1f%%), p %.3f MPa (exact %.3f, "
-        "%+5.1f%%)%s\n",
-        w.time[k], V, a, a_th, 100 * (a / a_th - 1), w.pressure[k] / 1e6, p_th / 1e6,
-        100 * (w.pressure[k] / p_th - 1), in ? " *" : "");
+    if (print_steps) {
+      std::printf("%s K_eff = p sqrt(pi a) %.3g MPa m^0.5, V_Sneddon / V %.3f\n",
+                  broke ? "break step" : "arrested  ", w.pressure[k] * std::sqrt(M_PI * a) / 1e6,
+                  2 * M_PI * w.pressure[k] * a * a / Ep / V);
+      std::printf(
+          "t %7.1f s V %.3e m^2: a %.3f m (exact %.3f, %+5.1f%%), p %.3f MPa (exact %.3f, "
+          "%+5.1f%%)%s\n",
+          w.time[k], V, a, a_th, 100 * (a / a_th - 1), w.pressure[k] / 1e6, p_th / 1e6,
+          100 * (w.pressure[k] / p_th - 1), in ? " *" : "");
+    }
     if (!in) continue;
     ++c.compared;
     c.worst_a = std::max(c.worst_a, std::abs(a / a_th - 1));
@@ -126,6 +171,83 @@ inline Comparison compare(const fracsim::Scene& s, const fracsim::RunResult& r, 
       "pressure %+.1f%% / %.1f%%\n",
       c.compared, 100 * c.mean_a, 100 * c.worst_a, 100 * c.mean_p, 100 * c.worst_p);
   return c;
+}
+
+// Half-length of each accepted step of a KGD run: half the x-extent of the notch and the
+// bonds broken up to that step.
+inline std::vector<double> half_lengths(const fracsim::Scene& s, const fracsim::RunResult& r) {
+  const double a0 = s.cracks[0].half_length, xc = s.cracks[0].cx;
+  std::vector<double> out;
+  for (double t : r.wellbores.at(0).time) {
+    double lo = xc - a0, hi = xc + a0;
+    for (const fracsim::Event& e : r.events)
+      if (e.time <= t * (1 + 1e-12)) lo = std::min(lo, e.x), hi = std::max(hi, e.x);
+    out.push_back(0.5 * (hi - lo));
+  }
+  return out;
+}
+
+// The mean over several packings (runs of one scene with different seeds) against the
+// formulas: at `samples` volumes spaced evenly in log V over the window (2 a0 <= a(V) <=
+// W / 8, and V no larger than the shortest run's), each run's state is its last accepted
+// step at or before the volume; a and p are averaged over the runs. worst_* and mean_* are
+// the mean curve's errors; `runs_worst_*` the largest single-run error.
+struct MeanComparison {
+  Comparison mean;
+  double runs_worst_a = 0, runs_worst_p = 0;
+};
+
+inline MeanComparison compare_mean(const fracsim::Scene& s,
+                                   const std::vector<fracsim::RunResult>& runs, double kic,
+                                   int samples = 40) {
+  MeanComparison m;
+  Comparison& c = m.mean;
+  double Ep = 0;
+  for (const auto& r : runs) Ep += r.calibration.measured.plane_strain_modulus / runs.size();
+  const double Gc = kic * kic / Ep, Q0 = s.injections[0].rate / s.thickness;
+  c.E_prime = Ep;
+  c.K_m = 4 * std::sqrt(2 / M_PI) * kic * std::pow(Ep * Ep * Ep * 12 * s.viscosity * Q0, -0.25);
+  const double a0 = s.cracks[0].half_length, W = s.packing.box.width;
+  const double V_lo = std::sqrt(4 * M_PI * Gc * std::pow(2 * a0, 3) / Ep);
+  double V_hi = std::sqrt(4 * M_PI * Gc * std::pow(W / 8, 3) / Ep);
+  std::vector<std::vector<double>> a(runs.size());
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    a[i] = half_lengths(s, runs[i]);
+    V_hi = std::min(V_hi, Q0 * runs[i].wellbores.at(0).time.back());
+  }
+  for (int j = 0; j < samples; ++j) {
+    const double V = V_lo * std::pow(V_hi / V_lo, samples > 1 ? double(j) / (samples - 1) : 0.0);
+    const double a_th = std::cbrt(Ep * V * V / (4 * M_PI * Gc));
+    const double p_th = std::cbrt(2 * Ep * Gc * Gc / (M_PI * V));
+    double am = 0, pm = 0;
+    for (std::size_t i = 0; i < runs.size(); ++i) {
+      const auto& t = runs[i].wellbores[0].time;
+      const auto it = std::upper_bound(t.begin(), t.end(), V / Q0 * (1 + 1e-12));
+      const std::size_t k = it == t.begin() ? 0 : std::size_t(it - t.begin()) - 1;
+      const double ai = a[i][k], pi = runs[i].wellbores[0].pressure[k];
+      m.runs_worst_a = std::max(m.runs_worst_a, std::abs(ai / a_th - 1));
+      m.runs_worst_p = std::max(m.runs_worst_p, std::abs(pi / p_th - 1));
+      am += ai / runs.size();
+      pm += pi / runs.size();
+    }
+    std::printf(
+        "KGD mean of %zu: V %.4e m^2: a %.3f m (exact %.3f, %+5.1f%%), p %.3f MPa (exact %.3f, "
+        "%+5.1f%%)\n",
+        runs.size(), V, am, a_th, 100 * (am / a_th - 1), pm / 1e6, p_th / 1e6,
+        100 * (pm / p_th - 1));
+    ++c.compared;
+    c.worst_a = std::max(c.worst_a, std::abs(am / a_th - 1));
+    c.worst_p = std::max(c.worst_p, std::abs(pm / p_th - 1));
+    c.mean_a += (am / a_th - 1) / samples;
+    c.mean_p += (pm / p_th - 1) / samples;
+  }
+  std::printf(
+      "KGD mean of %zu packings, K_Ic %.4g MPa m^0.5, K_m = %.3g: error mean / largest: "
+      "half-length %+.1f%% / %.1f%%, pressure %+.1f%% / %.1f%%; single runs' largest %.1f%% / "
+      "%.1f%%\n",
+      runs.size(), kic / 1e6, c.K_m, 100 * c.mean_a, 100 * c.worst_a, 100 * c.mean_p,
+      100 * c.worst_p, 100 * m.runs_worst_a, 100 * m.runs_worst_p);
+  return m;
 }
 
 // The toughness-dominated check of both KGD tests: runs `scene` quietly, holds the balance

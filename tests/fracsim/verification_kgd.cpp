@@ -210,3 +210,35 @@ TEST(KGD, ViscosityDominatedOnTheRegularLattice) {
   RecordProperty("worst_opening_error", std::to_string(worst_w));
   RecordProperty("worst_half_length_error", std::to_string(worst_l));
 }
+
+// The growth toughness test (cases/verification/kgd_growth.yaml, one packing): the dry
+// notch-loaded crack grows stably through the KGD window. Measured (seed 3, 10-15 s): 10
+// advances with 1.2 <= a < 3 m, K 10.1-12.8 MPa m^0.5, mean 11.3; over ten packings (the slow
+// test) 10.1-15.6, mean K_R = 12.40. Asserted: at least 5 advances in the window (it grows
+// in steps, not in one run to the walls), the crack reaches W / 8 and stays short of W / 4,
+// every advance within 30% of 12.40 (the ten packings' range is -19% / +26%) and this
+// packing's mean within 15% of it.
+TEST(KGD, GrowthToughnessByStableGrowth) {
+  const std::string scene = FRACPIPE_SOURCE_DIR "/cases/verification/kgd_growth.yaml";
+  const Scene s = load_scene(scene);
+  const double a0 = s.cracks.at(0).half_length, W = s.packing.box.width, kr = 12.40e6;
+  const kgd::GrowthRun g = kgd::measure_growth_toughness(scene, 3);
+  ASSERT_FALSE(g.a.empty());
+  double sum = 0;
+  int n = 0;
+  for (std::size_t k = 0; k < g.a.size(); ++k) {
+    if (!(g.a[k] >= 2 * a0 && g.a[k] < W / 8)) continue;
+    std::printf("advance at a = %.3f m: K = %.4g MPa m^0.5 (%+.1f%%)\n", g.a[k], g.k[k] / 1e6,
+                100 * (g.k[k] / kr - 1));
+    EXPECT_LT(std::abs(g.k[k] / kr - 1), 0.30) << "at a = " << g.a[k];
+    sum += g.k[k];
+    ++n;
+  }
+  EXPECT_GE(n, 5);
+  ASSERT_GT(n, 0);
+  std::printf("%d advances in the window, mean K %.4g MPa m^0.5; last a before an advance %.3f m\n",
+              n, sum / n / 1e6, g.a.back());
+  EXPECT_LT(std::abs(sum / n / kr - 1), 0.15);
+  EXPECT_GE(g.a.back(), W / 8);
+  EXPECT_LT(g.a.back(), W / 4);
+}

@@ -6,7 +6,9 @@
 // lattice's own pressurised-crack test (as verification_kgd.cpp). Slow: the coupled run
 // takes 4-15 minutes on the shared 2-core machine (241 s and 857 s measured, 14 837 particles).
 //
-// MEASURED: THIS ASSERTION FAILS (seed 3; left as is, not loosened). 2026-12-18, seventh
+// MEASURED: THIS ASSERTION FAILS (seed 3; left as is, not loosened). The test after it,
+// KGD.ToughnessDominatedOverPackings, compares the mean over ten packings with the formulas
+// at the lattice's growth toughness instead, and passes (docs/verification.md). 2026-12-18, seventh
 // session (closing flow solve, best-iterate ending, 758f073): 41 breaks in 123 steps, 89
 // compared, worst half-length 25.4%, worst pressure 60.4%, 48 s. Over five packings
 // (cases/verification/kgd_seeds.py) the mean curve is 14% short and 25% high: the growing
@@ -24,6 +26,9 @@
 // the initiation toughness of a straight cut notch that K_Ic measures.
 #include <gtest/gtest.h>
 
+#include <string>
+#include <vector>
+
 #include "fracsim/run.hpp"
 #include "kgd_common.hpp"
 
@@ -39,4 +44,65 @@ TEST(KGD, ToughnessDominatedVolumeControlled) {
   Scene s;
   RunResult r;
   kgd::check_toughness_kgd(FRACPIPE_SOURCE_DIR "/cases/verification/kgd.yaml", kic, &s, &r);
+}
+
+// The same KGD over ten packings (seeds 3-12 of cases/verification/kgd.yaml), against the
+// formulas with the lattice's growth toughness K_R: the mean K at which a dry crack in the
+// same block and packings advances (cases/verification/kgd_growth.yaml), pooled over the
+// advances with 2 a0 <= a < W / 8 (the KGD window). A continuum formula describes the
+// mean of a random medium, so the mean curve over the packings is held to the 15%
+// in half-length and pressure at every one of 40 volumes of the window; a single packing
+// grows stick-slip (arrests while K climbs to 1.6 K_R at a tough bond, then jumps) and its
+// largest errors are printed and recorded, not asserted (the test above asserts them for
+// seed 3, with the notch's K_Ic, and fails). Each run holds the balance (1e-8), and K_m > 4.
+TEST(KGD, ToughnessDominatedOverPackings) {
+  const std::string growth = FRACPIPE_SOURCE_DIR "/cases/verification/kgd_growth.yaml";
+  const std::string scene = FRACPIPE_SOURCE_DIR "/cases/verification/kgd.yaml";
+  const std::string text = common::read_file(scene);
+  const Scene s0 = parse_scene(text, scene);
+  const double a0 = s0.cracks.at(0).half_length, W = s0.packing.box.width;
+  double sum = 0;
+  int n = 0;
+  for (int seed = 3; seed <= 12; ++seed) {
+    const kgd::GrowthRun g = kgd::measure_growth_toughness(growth, seed);
+    double ks = 0;
+    int ns = 0;
+    for (std::size_t k = 0; k < g.a.size(); ++k)
+      if (g.a[k] >= 2 * a0 && g.a[k] < W / 8) ks += g.k[k], ++ns;
+    std::printf(
+        "growth toughness, seed %d, %zu particles, %zu breaks: %d advances in the window, "
+        "mean K %.4g MPa m^0.5\n",
+        seed, g.particles, g.breaks, ns, ns ? ks / ns / 1e6 : 0.0);
+    sum += ks;
+    n += ns;
+  }
+  ASSERT_GE(n, 20) << "too few advances in the window to measure K_R";
+  const double kr = sum / n;
+  std::printf("growth toughness K_R = %.4g MPa m^0.5 over %d advances\n", kr / 1e6, n);
+  RecordProperty("growth_toughness_Pa_sqrt_m", std::to_string(kr));
+
+  std::vector<RunResult> runs;
+  for (int seed = 3; seed <= 12; ++seed) {
+    const Scene s =
+        parse_scene(kgd::replace_line(text, "seed:", fmt::format("seed: {}", seed)), scene);
+    RunOptions o;
+    o.cache_dir = "-";
+    o.quiet = true;
+    runs.push_back(simulate(s, o));
+    const RunResult& r = runs.back();
+    ASSERT_EQ(r.wellbores.size(), 1u);
+    EXPECT_LE(r.max_mass_balance_error, 1e-8) << "seed " << seed;
+    const kgd::Comparison c = kgd::compare(s, r, kr, false);
+    std::printf(
+        "seed %d: %zu breaks, error mean / largest: a %+.1f%% / %.1f%%, p %+.1f%% / %.1f%%\n", seed,
+        r.events.size(), 100 * c.mean_a, 100 * c.worst_a, 100 * c.mean_p, 100 * c.worst_p);
+  }
+  const kgd::MeanComparison m = kgd::compare_mean(s0, runs, kr);
+  EXPECT_GT(m.mean.K_m, 4.0);
+  EXPECT_LT(m.mean.worst_a, 0.15);
+  EXPECT_LT(m.mean.worst_p, 0.15);
+  RecordProperty("mean_curve_worst_half_length_error", std::to_string(m.mean.worst_a));
+  RecordProperty("mean_curve_worst_pressure_error", std::to_string(m.mean.worst_p));
+  RecordProperty("single_run_worst_half_length_error", std::to_string(m.runs_worst_a));
+  RecordProperty("single_run_worst_pressure_error", std::to_string(m.runs_worst_p));
 }
