@@ -709,7 +709,8 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
   double injected_total = 0, stored_total = 0, fracture_total = 0, leaked_total = 0;
   double cavity_total = 0;
   common::Progress progress("time step", -1);
-  FixedPointAccelerator accel(scene.coupling_acceleration, scene.coupling_relaxation);
+  FixedPointAccelerator accel(scene.coupling_acceleration, scene.coupling_relaxation, 30,
+                              scene.coupling_restart_stagnant);
   double burst_time = -1;  // start of the step last cut for too many breaks, and how often
   int burst_cuts = 0;
   // The pressure the accepted displacements balance, where the step before ended unconverged
@@ -1199,6 +1200,7 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
   r.flow_steps = step;
   r.relaxation_fallbacks = solver.fallbacks;
   r.coupling_fallbacks = accel.fallbacks();
+  r.coupling_restarts = accel.restarts();
   r.mechanics_solves = solver.solves;
   r.mechanics_passes = solver.passes;
   r.end_time = t;

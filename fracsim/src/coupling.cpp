@@ -21,13 +21,18 @@ bool coupling_stalled(const std::vector<double>& changes, int start, int window)
 }
 
 FixedPointAccelerator::FixedPointAccelerator(CouplingAcceleration method, double relaxation,
-                                             int max_columns)
-    : method_(method), relaxation_(relaxation), omega_(relaxation), max_columns_(max_columns) {}
+                                             int max_columns, bool restart_stagnant)
+    : method_(method),
+      relaxation_(relaxation),
+      omega_(relaxation),
+      max_columns_(max_columns),
+      restart_stagnant_(restart_stagnant) {}
 
 void FixedPointAccelerator::reset() {
   iteration_ = 0;
   columns_used_ = 0;
   omega_ = relaxation_;
+  last_was_qn_ = false;
   dr_.clear();
   dfx_.clear();
 }
@@ -45,6 +50,22 @@ void FixedPointAccelerator::next(std::vector<double>& x, const std::vector<doubl
     // that point (measured on the six-cluster scene at 21 027 discs, first 66 s: 2 058
     // passes with 24 rounds at the 30-iteration cap, against 1 250 passes and none).
     xv += relaxation_ * r;
+  } else if (method_ == CouplingAcceleration::kIqnIls && restart_stagnant_ && last_was_qn_ &&
+             !((r - r_prev_).norm() >= 1e-3 * r.norm())) {
+    // The last quasi-Newton step left the residual as it was (changed by less than 1e-3 of
+    // itself): the secant model has put its root where F does not have one (F jumps where
+    // a set switches: throats wet or dry, contacts, cavitated pores), and its next column
+    // would be that noise. Its history is dropped and a relaxed step taken; the model is
+    // rebuilt from there. Without this the model returned the same iterate three times
+    // over, then a step that threw the pressure change to 62 (traced:
+    // cases/ch3/test/two_laterals_offset_100ft.yaml at t = 37.98 s). A residual that grows
+    // is not such a sign: on a map with stiff modes the quasi-Newton residual is not
+    // monotone while it converges (Coupling.QuasiNewtonConvergesWherePlainIterationDiverges).
+    ++restarts_;
+    dr_.clear();
+    dfx_.clear();
+    xv += relaxation_ * r;
+    last_was_qn_ = false;
   } else if (method_ == CouplingAcceleration::kIqnIls) {
     dr_.push_back(r - r_prev_);
     dfx_.push_back(fv - fx_prev_);
@@ -93,9 +114,11 @@ void FixedPointAccelerator::next(std::vector<double>& x, const std::vector<doubl
     if (k > 0 && std::isfinite(size) && size <= 1e3 * scale) {
       xv += step;
       columns_used_ = k;
+      last_was_qn_ = true;
     } else {
       ++fallbacks_;
       xv += relaxation_ * r;
+      last_was_qn_ = false;
     }
   } else {
     double w = relaxation_;

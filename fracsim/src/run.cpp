@@ -552,6 +552,7 @@ RunResult simulate(const Scene& scene, const RunOptions& opt) {
     j["flow_extra_refinements"] = r.flow_extra_refinements;  // balance above 1e-10: refined on
     j["flow_update_fallbacks"] = r.flow_update_fallbacks;    // non-finite: refactored
     j["coupling_fallbacks"] = r.coupling_fallbacks;          // IQN-ILS passes that relaxed instead
+    j["coupling_restarts"] = r.coupling_restarts;            // histories dropped: restart_stagnant
     if (!r.pore_pressure.empty()) {
       const auto [lo, hi] = std::minmax_element(r.pore_pressure.begin(), r.pore_pressure.end());
       j["final_pore_pressure_min_Pa"] = *lo;  // suction shows here without fluid.cavitation

@@ -254,6 +254,15 @@ const common::Schema& scene_schema() {
               "(measured, six-cluster scenes at 10 303 discs, 10 runs: 0.58 of the wall time, "
               "docs/benchmarks.md section 5). false: the flow answer at the displacements of "
               "the last iteration.");
+    s.boolean("flow.coupling.restart_stagnant", false,
+              "iqn-ils only. true: when a quasi-Newton step leaves the residual as it was "
+              "(changed by less than 1e-3 of itself), the step's history is dropped and a "
+              "relaxed step taken; the model had put its root where the flow-mechanics map "
+              "has none (it jumps where wet throats, contacts or cavitated pores switch) and "
+              "kept returning the same iterate. Measured (docs/benchmarks.md section 5): the "
+              "18 chapter 3 test scenes 147 unconverged rounds against 193, 4% fewer passes; "
+              "the full-resolution 60 ft pair at ratio 0.9, 18 against 30, 6% fewer passes. "
+              "Off by default until the slow tests are rerun with it.");
     s.list("injection", "Point sources (seed ch. 4): fluid injected into the pore at a point.");
     s.vector("injection[].at", kLength, 2, std::nullopt, "Where [x, y].").required = true;
     auto& rate = s.quantity("injection[].rate", common::dim::kRate, std::nullopt,
@@ -566,6 +575,7 @@ Scene from_config(const common::Config& c) {
   s.coupling_relaxation = c.number("flow.coupling.relaxation");
   s.coupling_acceleration = parse_coupling_acceleration(c.string("flow.coupling.acceleration"));
   s.coupling_fixed_stress = c.boolean("flow.coupling.fixed_stress");
+  s.coupling_restart_stagnant = c.boolean("flow.coupling.restart_stagnant");
   s.end_time = c.quantity("time.end");
   s.time_step = c.quantity("time.step");
   s.max_time_step = c.quantity("time.max_step");

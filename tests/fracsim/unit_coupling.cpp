@@ -122,3 +122,27 @@ TEST(Coupling, StallMeansNoHalvingOverTheWindow) {
   for (int k = 0; k < 12; ++k) spike.push_back(0.5);
   EXPECT_TRUE(fracsim::coupling_stalled(spike));
 }
+
+// flow.coupling.restart_stagnant: a quasi-Newton step after which the residual is the same
+// drops the history and takes the relaxed step; on the linear map (whose quasi-Newton
+// residual grows at times while it converges) it never triggers.
+TEST(Coupling, StagnantQuasiNewtonStepRestarts) {
+  const LinearMap map;
+  FixedPointAccelerator plain(CouplingAcceleration::kIqnIls, 0.5);
+  FixedPointAccelerator restarting(CouplingAcceleration::kIqnIls, 0.5, 30, true);
+  EXPECT_EQ(map.iterate(plain, 200), map.iterate(restarting, 200));
+  EXPECT_EQ(restarting.restarts(), 0);
+
+  FixedPointAccelerator acc(CouplingAcceleration::kIqnIls, 0.5, 30, true);
+  std::vector<double> x{0.0, 0.0};
+  acc.next(x, {1.0, 2.0});  // relaxed: x = (0.5, 1)
+  std::vector<double> fx{x[0] + 0.5, x[1] + 1.5};
+  acc.next(x, fx);  // a quasi-Newton step from one column
+  ASSERT_EQ(acc.columns(), 1);
+  const std::vector<double> before = x;
+  acc.next(x, {x[0] + 0.5, x[1] + 1.5});  // the same residual after it: stagnant
+  EXPECT_EQ(acc.restarts(), 1);
+  EXPECT_EQ(acc.columns(), 0);
+  EXPECT_DOUBLE_EQ(x[0], before[0] + 0.25);
+  EXPECT_DOUBLE_EQ(x[1], before[1] + 0.75);
+}

@@ -28,7 +28,10 @@ bool coupling_stalled(const std::vector<double>& changes, int start = 15, int wi
 
 class FixedPointAccelerator {
  public:
-  FixedPointAccelerator(CouplingAcceleration method, double relaxation, int max_columns = 30);
+  // restart_stagnant (iqn-ils): a quasi-Newton step that leaves the residual as it was drops
+  // the history (restarts()).
+  FixedPointAccelerator(CouplingAcceleration method, double relaxation, int max_columns = 30,
+                        bool restart_stagnant = false);
   // Forget the history: the next call is the first iteration of a new fixed point.
   void reset();
   // `x` was the input of F and `fx` = F(x); `x` becomes the next iterate. The first
@@ -39,12 +42,16 @@ class FixedPointAccelerator {
   // Times the quasi-Newton step was not finite or not a descent and a relaxed step was
   // taken instead.
   long fallbacks() const { return fallbacks_; }
+  // Times a quasi-Newton step left the residual unchanged and the history was dropped.
+  long restarts() const { return restarts_; }
 
  private:
   CouplingAcceleration method_;
   double relaxation_, omega_;
   int max_columns_, iteration_ = 0, columns_used_ = 0;
-  long fallbacks_ = 0;
+  long fallbacks_ = 0, restarts_ = 0;
+  bool restart_stagnant_ = false;
+  bool last_was_qn_ = false;  // the last call took a quasi-Newton step
   Eigen::VectorXd r_prev_, fx_prev_;
   std::vector<Eigen::VectorXd> dr_, dfx_;  // newest last
 };

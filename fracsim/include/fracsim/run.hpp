@@ -108,6 +108,7 @@ struct RunResult {
   long flow_extra_refinements = 0;  // exact-factor solves refined on for their balance
   long flow_update_fallbacks = 0;   // updated factors that gave non-finite pressures
   long coupling_fallbacks = 0;      // coupling passes where IQN-ILS fell back to relaxation
+  long coupling_restarts = 0;       // IQN-ILS histories dropped (flow.coupling.restart_stagnant)
   // fluid.cavitation: the most pores cavitated at the end of a step, the flow solves the
   // cavitated sets took, and solves whose set had not settled after the cap.
   int cavitated_pores_max = 0;

@@ -88,7 +88,8 @@ struct Scene {
   int coupling_max_iterations = 30;
   double coupling_tolerance = 1e-4, coupling_relaxation = 0.5;
   CouplingAcceleration coupling_acceleration = CouplingAcceleration::kIqnIls;
-  bool coupling_fixed_stress = true;  // measured crack compliance as flow storage
+  bool coupling_fixed_stress = true;       // measured crack compliance as flow storage
+  bool coupling_restart_stagnant = false;  // iqn-ils: drop the history when a step stagnates
   int load_steps = 1;
   int snapshot_every = 1;
 };
