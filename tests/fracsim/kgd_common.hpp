@@ -250,6 +250,71 @@ inline MeanComparison compare_mean(const fracsim::Scene& s,
   return m;
 }
 
+// Viscous KGD on a random packing: the run's inlet pressure per step, and at each snapshot
+// its inlet opening and fluid-filled half-length.
+// - Inlet opening w(0): the nearest disc above and the nearest below the source (within
+//   0.15 m of it along x), their uy difference less the in-situ strain over their distance
+//   (eps_yy fitted to uy of the discs with x < 3 m, far from the crack).
+// - Fluid-filled half-length: the farthest pore from the source, within `band` of the crack
+//   line and W / 4 of the source, whose pressure less S (the stress across the crack) is
+//   above 1% of the highest such pore's.
+struct ViscousSeries {
+  std::vector<double> t_step, p;          // every accepted step: net inlet pressure
+  std::vector<double> t_snap, w0, front;  // every snapshot
+};
+
+inline ViscousSeries viscous_series(const fracsim::Scene& s, const fracsim::RunResult& r,
+                                    double band) {
+  ViscousSeries v;
+  const auto& w = r.wellbores.at(0);
+  const double S = s.s_hmax, xc = s.cracks.at(0).cx, yc = s.cracks.at(0).cy;
+  const double W = s.packing.box.width;
+  for (std::size_t k = 0; k < w.time.size(); ++k) {
+    v.t_step.push_back(w.time[k]);
+    v.p.push_back(w.pressure[k] - S);
+  }
+  const fracsim::Packing& pk = r.packing;
+  int ia = -1, ib = -1;
+  for (std::size_t i = 0; i < pk.size(); ++i) {
+    if (std::abs(pk.x[i] - xc) >= 0.15) continue;
+    if (pk.y[i] > yc && (ia < 0 || pk.y[i] < pk.y[ia])) ia = static_cast<int>(i);
+    if (pk.y[i] < yc && (ib < 0 || pk.y[i] > pk.y[ib])) ib = static_cast<int>(i);
+  }
+  if (ia < 0 || ib < 0) return v;
+  for (const fracsim::Snapshot& sn : r.snapshots) {
+    if (sn.pore_pressure.size() != r.pore_x.size() || sn.uy.size() != pk.size()) continue;
+    double n = 0, sy = 0, su = 0, syy = 0, syu = 0;  // least squares uy = eps y + c
+    for (std::size_t i = 0; i < pk.size(); ++i)
+      if (pk.x[i] < 3.0) {
+        n += 1, sy += pk.y[i], su += sn.uy[i], syy += pk.y[i] * pk.y[i], syu += pk.y[i] * sn.uy[i];
+      }
+    const double eps = (n * syu - sy * su) / (n * syy - sy * sy);
+    double pmax = 0;
+    for (std::size_t k = 0; k < r.pore_x.size(); ++k)
+      if (std::abs(r.pore_y[k] - yc) < band && std::abs(r.pore_x[k] - xc) < W / 4)
+        pmax = std::max(pmax, sn.pore_pressure[k] - S);
+    double front = 0;
+    for (std::size_t k = 0; k < r.pore_x.size(); ++k)
+      if (std::abs(r.pore_y[k] - yc) < band && std::abs(r.pore_x[k] - xc) < W / 4 &&
+          sn.pore_pressure[k] - S > 0.01 * pmax)
+        front = std::max(front, std::abs(r.pore_x[k] - xc));
+    v.t_snap.push_back(sn.time);
+    v.w0.push_back(sn.uy[ia] - sn.uy[ib] - eps * (pk.y[ia] - pk.y[ib]));
+    v.front.push_back(front);
+  }
+  return v;
+}
+
+// Linear interpolation of (x, y) at t (clamped at the ends).
+inline double interpolate(const std::vector<double>& x, const std::vector<double>& y, double t) {
+  if (x.empty()) return 0;
+  if (t <= x.front()) return y.front();
+  if (t >= x.back()) return y.back();
+  const std::size_t k = std::size_t(std::upper_bound(x.begin(), x.end(), t) - x.begin());
+  const double f = (t - x[k - 1]) / (x[k] - x[k - 1]);
+  return y[k - 1] + f * (y[k] - y[k - 1]);
+}
+
 // The toughness-dominated check of both KGD tests: runs `scene` quietly, holds the balance
 // (1e-8), K_m > 4 (toughness dominated, Detournay 2004: K_m > ~4), at least 5 steps in the
 // window and the 15% on the worst half-length and pressure errors; keeps the run in

@@ -106,3 +106,99 @@ TEST(KGD, ToughnessDominatedOverPackings) {
   RecordProperty("single_run_worst_half_length_error", std::to_string(m.runs_worst_a));
   RecordProperty("single_run_worst_pressure_error", std::to_string(m.runs_worst_p));
 }
+
+// KGD, viscosity dominated, on the random packing: cases/verification/kgd_viscous_random.yaml
+// with seeds 3-12, the mean over the ten runs of the net inlet pressure, the inlet opening
+// and the fluid-filled half-length (kgd::viscous_series; each run interpolated in time) at 30
+// times spaced evenly in log t over the window 2 a0 <= l(t) <= W / 8, each within the issue's
+// 20% of p(0) = 0.546 (mu' E'^2 / t)^(1/3), w(0) = 1.13 (mu' Q0^3 t^2 / E')^(1/6) and
+// l = 0.616 (E' Q0^3 t^4 / mu')^(1/6). K_m < 1 with the growth toughness (12.40 MPa m^0.5,
+// the test above). Each run holds the balance (1e-8). The single runs' errors are printed and
+// recorded, not asserted; the broken bonds' extent is printed only: the breaks spread in
+// wings beyond the fluid.
+// MEASURED 2026-12-21 (cases/verification/kgd_viscous_random.yaml with the binary of
+// efb8d68, the same definitions in Python): THE PRESSURE ASSERTION FAILS, left as is. Mean of
+// the ten: net pressure +5.6% to +22.5% (20% allowed), inlet opening -3.5% to +2.0%,
+// fluid-filled half-length -6.5% to +1.4%. Two packings carry the pressure: seeds 4 and 12
+// run +27% to +68% and +39% to +101% high. Their cracks are lopsided: at the end seed 12 is
+// wet from 0.25 m left of the source to 3.7 m right of it (a one-winged crack, whose fluid
+// flows twice as far as a symmetric one's), seed 4 3.5 m and 2.0 m (seed 3 1.6 and 3.1 m,
+// +1% to +24%). The other eight stay within -10% / +24%.
+TEST(KGD, ViscosityDominatedOverPackings) {
+  const std::string scene = FRACPIPE_SOURCE_DIR "/cases/verification/kgd_viscous_random.yaml";
+  const std::string text = common::read_file(scene);
+  const Scene s0 = parse_scene(text, scene);
+  const double kr = 12.40e6, band = 0.3;
+  std::vector<kgd::ViscousSeries> series;
+  double Ep = 0, t_end = 1e300;
+  const int n = 10;
+  for (int seed = 3; seed < 3 + n; ++seed) {
+    const Scene s =
+        parse_scene(kgd::replace_line(text, "seed:", fmt::format("seed: {}", seed)), scene);
+    RunOptions o;
+    o.cache_dir = "-";
+    o.quiet = true;
+    const RunResult r = simulate(s, o);
+    ASSERT_EQ(r.wellbores.size(), 1u);
+    EXPECT_LE(r.max_mass_balance_error, 1e-8) << "seed " << seed;
+    Ep += r.calibration.measured.plane_strain_modulus / n;
+    series.push_back(kgd::viscous_series(s, r, band));
+    ASSERT_GE(series.back().t_snap.size(), 5u) << "seed " << seed;
+    t_end = std::min(t_end, r.wellbores[0].time.back());
+    double off = 0;
+    for (const Event& e : r.events) off += std::abs(e.y - s.cracks[0].cy) > band;
+    std::printf("seed %d: %zu breaks (%.0f more than %.1f m off the notch line), %ld steps\n", seed,
+                r.events.size(), off, band, r.flow_steps);
+  }
+  const double Q0 = s0.injections[0].rate / s0.thickness, mup = 12 * s0.viscosity;
+  const double a0 = s0.cracks[0].half_length, W = s0.packing.box.width;
+  const double Km = 4 * std::sqrt(2 / M_PI) * kr * std::pow(Ep * Ep * Ep * mup * Q0, -0.25);
+  EXPECT_LT(Km, 1.0);
+  auto l_th = [&](double t) {
+    return 0.616 * std::pow(Ep * Q0 * Q0 * Q0 * t * t * t * t / mup, 1.0 / 6);
+  };
+  auto w_th = [&](double t) { return 1.13 * std::pow(mup * Q0 * Q0 * Q0 * t * t / Ep, 1.0 / 6); };
+  auto p_th = [&](double t) { return 0.546 * std::cbrt(mup * Ep * Ep / t); };
+  // l(t) = L at t = (L / 0.616)^(3/2) (mu' / (E' Q0^3))^(1/4)
+  auto t_of = [&](double L) {
+    return std::pow(L / 0.616, 1.5) * std::pow(mup / (Ep * Q0 * Q0 * Q0), 0.25);
+  };
+  const double t_lo = t_of(2 * a0), t_hi = std::min(t_of(W / 8), t_end);
+  ASSERT_LT(t_lo, t_hi);
+  const int samples = 30;
+  double worst_p = 0, worst_w = 0, worst_l = 0, runs_p = 0, runs_w = 0, runs_l = 0;
+  for (int j = 0; j < samples; ++j) {
+    const double t = t_lo * std::pow(t_hi / t_lo, double(j) / (samples - 1));
+    double p = 0, w0 = 0, l = 0;
+    for (const kgd::ViscousSeries& v : series) {
+      const double pi = kgd::interpolate(v.t_step, v.p, t),
+                   wi = kgd::interpolate(v.t_snap, v.w0, t);
+      const double li = kgd::interpolate(v.t_snap, v.front, t);
+      runs_p = std::max(runs_p, std::abs(pi / p_th(t) - 1));
+      runs_w = std::max(runs_w, std::abs(wi / w_th(t) - 1));
+      runs_l = std::max(runs_l, std::abs(li / l_th(t) - 1));
+      p += pi / n, w0 += wi / n, l += li / n;
+    }
+    std::printf(
+        "mean of %d, t %.4f s: net pressure %.3f MPa (exact %.3f, %+.1f%%), inlet opening %.3f mm "
+        "(exact %.3f, %+.1f%%), fluid-filled half-length %.3f m (exact %.3f, %+.1f%%)\n",
+        n, t, p / 1e6, p_th(t) / 1e6, 100 * (p / p_th(t) - 1), 1e3 * w0, 1e3 * w_th(t),
+        100 * (w0 / w_th(t) - 1), l, l_th(t), 100 * (l / l_th(t) - 1));
+    worst_p = std::max(worst_p, std::abs(p / p_th(t) - 1));
+    worst_w = std::max(worst_w, std::abs(w0 / w_th(t) - 1));
+    worst_l = std::max(worst_l, std::abs(l / l_th(t) - 1));
+  }
+  std::printf(
+      "viscous KGD, mean of %d packings, K_m = %.3g, window t %.3f-%.3f s: largest error net "
+      "pressure %.1f%%, inlet opening %.1f%%, fluid-filled half-length %.1f%%; single runs' "
+      "largest %.1f%%, %.1f%%, %.1f%%\n",
+      n, Km, t_lo, t_hi, 100 * worst_p, 100 * worst_w, 100 * worst_l, 100 * runs_p, 100 * runs_w,
+      100 * runs_l);
+  EXPECT_LT(worst_p, 0.20);
+  EXPECT_LT(worst_w, 0.20);
+  EXPECT_LT(worst_l, 0.20);
+  RecordProperty("mean_curve_worst_pressure_error", std::to_string(worst_p));
+  RecordProperty("mean_curve_worst_opening_error", std::to_string(worst_w));
+  RecordProperty("mean_curve_worst_half_length_error", std::to_string(worst_l));
+  RecordProperty("single_run_worst_pressure_error", std::to_string(runs_p));
+}
