@@ -16,7 +16,8 @@ Writes OUT/kgd_seeds.csv (one row per run and volume) and prints the tables.
 --growth: K_Ic is the growth toughness K_R instead, measured first by the dry growth test
 (cases/verification/kgd_growth.yaml, OUT/growth<N>/, same seeds and so the same packings):
 K = 2 p sqrt(a / pi) asin(a0 / a) at each advance, pooled over the advances in the window
-(2 a0 <= a < W/8), as tests/fracsim/verification_kgd_slow.cpp does.
+(2 a0 <= a < W/8), as tests/fracsim/verification_kgd_slow.cpp does (which uses seeds 3-12:
+pass --seeds 3,4,5,6,7,8,9,10,11,12 for its K_R; the default five give another).
 """
 import argparse
 import concurrent.futures as cf
@@ -151,6 +152,8 @@ def main():
     V_hi = np.sqrt(4 * np.pi * Gc * (W / 8) ** 3 / Ep)
     V_end = min(Q0 * r[1][-1] for r in runs)
     V_hi = min(V_hi, V_end)
+    if not V_lo < V_hi:
+        sys.exit("kgd_seeds: a run ended before the window (2 a0 <= a_exact <= W/8)")
     Vs = np.geomspace(V_lo, V_hi, 40)
     print(f"E' {Ep / 1e9:.4g} GPa (mean of the runs), K_Ic {o.kic / 1e6:.4g} MPa m^0.5, "
           f"window V {V_lo:.4g}-{V_hi:.4g} m^2 (a_exact {a_th(V_lo):.3f}-{a_th(V_hi):.3f} m)")
@@ -163,6 +166,8 @@ def main():
     for i, (seed, (s, t, a, p, broke)) in enumerate(zip(seeds, runs)):
         V = Q0 * t
         k = np.searchsorted(V, Vs * (1 + 1e-12), side="right") - 1
+        if (k < 0).any():
+            sys.exit(f"kgd_seeds: seed {seed} has no step before the window's first volume")
         A[i] = a[k]
         P[i] = p[k]
         ea = A[i] / a_th(Vs) - 1

@@ -28,8 +28,9 @@ stress: {s_hmin: 30 MPa, s_hmax: 0 MPa}
 # cavitation: false: the zero-toughness M-vertex has the fluid at the tip, its net pressure
 # falling to -inf (logarithmically) there: a liquid in tension. With fluid.cavitation (the
 # default, at 0) this unconfined crack grows a fluid lag instead, which the formulas do not
-# describe (measured, 2026-12-21: the broken bonds then run 79-117% beyond l, the net
-# pressure's worst error 22.5% against 6.1% without).
+# describe (measured 2026-12-21, seed 3 of this scene: 177 breaks instead of 272, net pressure
+# -14.5% to +26.7% against +0.9% to +23.7% without; on the regular lattice the broken bonds
+# ran 79-117% beyond l).
 fluid: {viscosity: 1000 cP, compressibility: 4.5e-10 1/Pa, cavitation: false}
 flow: {residual_aperture: 10 um}
 cracks:

@@ -51,7 +51,7 @@ void FixedPointAccelerator::next(std::vector<double>& x, const std::vector<doubl
     // passes with 24 rounds at the 30-iteration cap, against 1 250 passes and none).
     xv += relaxation_ * r;
   } else if (method_ == CouplingAcceleration::kIqnIls && restart_stagnant_ && last_was_qn_ &&
-             !((r - r_prev_).norm() >= 1e-3 * r.norm())) {
+             std::isfinite(r.norm()) && (r - r_prev_).norm() < 1e-3 * r.norm()) {
     // The last quasi-Newton step left the residual as it was (changed by less than 1e-3 of
     // itself): the secant model has put its root where F does not have one (F jumps where
     // a set switches: throats wet or dry, contacts, cavitated pores), and its next column

@@ -78,6 +78,7 @@ struct GrowthRun {
   int seed = 0;
   std::size_t particles = 0, breaks = 0;
   std::vector<double> a, k;  // one entry per advance
+  double a_final = 0;        // the half-length after the last advance
 };
 
 inline GrowthRun measure_growth_toughness(const std::string& scene, int seed) {
@@ -106,6 +107,7 @@ inline GrowthRun measure_growth_toughness(const std::string& scene, int seed) {
     for (; k < ev.size() && ev[k].time == t; ++k)
       lo = std::min(lo, ev[k].x), hi = std::max(hi, ev[k].x);
   }
+  g.a_final = 0.5 * (hi - lo);
   return g;
 }
 
@@ -215,6 +217,7 @@ inline MeanComparison compare_mean(const fracsim::Scene& s,
     a[i] = half_lengths(s, runs[i]);
     V_hi = std::min(V_hi, Q0 * runs[i].wellbores.at(0).time.back());
   }
+  if (!(V_lo < V_hi)) return m;  // a run ended before the window: nothing compared
   for (int j = 0; j < samples; ++j) {
     const double V = V_lo * std::pow(V_hi / V_lo, samples > 1 ? double(j) / (samples - 1) : 0.0);
     const double a_th = std::cbrt(Ep * V * V / (4 * M_PI * Gc));
@@ -255,12 +258,15 @@ inline MeanComparison compare_mean(const fracsim::Scene& s,
 // - Inlet opening w(0): the nearest disc above and the nearest below the source (within
 //   0.15 m of it along x), their uy difference less the in-situ strain over their distance
 //   (eps_yy fitted to uy of the discs with x < 3 m, far from the crack).
-// - Fluid-filled half-length: the farthest pore from the source, within `band` of the crack
-//   line and W / 4 of the source, whose pressure less S (the stress across the crack) is
-//   above 1% of the highest such pore's.
+// - Fluid-filled half-length: half the x-extent of the pores within `band` of the crack line
+//   and W / 4 of the source whose pressure less S (the stress across the crack) is above 1%
+//   of the highest such pore's (half the extent, as the toughness runs' half-length: a
+//   crack grown more to one side is measured by its whole length, not its longer wing).
+// - Broken half-length: half the x-extent of the notch and of the breaks within `band` and
+//   W / 4 (printed only: the breaks spread in damage beyond the fluid).
 struct ViscousSeries {
-  std::vector<double> t_step, p;          // every accepted step: net inlet pressure
-  std::vector<double> t_snap, w0, front;  // every snapshot
+  std::vector<double> t_step, p;                  // every accepted step: net inlet pressure
+  std::vector<double> t_snap, w0, front, broken;  // every snapshot
 };
 
 inline ViscousSeries viscous_series(const fracsim::Scene& s, const fracsim::RunResult& r,
@@ -293,14 +299,21 @@ inline ViscousSeries viscous_series(const fracsim::Scene& s, const fracsim::RunR
     for (std::size_t k = 0; k < r.pore_x.size(); ++k)
       if (std::abs(r.pore_y[k] - yc) < band && std::abs(r.pore_x[k] - xc) < W / 4)
         pmax = std::max(pmax, sn.pore_pressure[k] - S);
-    double front = 0;
+    double lo = xc, hi = xc;
     for (std::size_t k = 0; k < r.pore_x.size(); ++k)
       if (std::abs(r.pore_y[k] - yc) < band && std::abs(r.pore_x[k] - xc) < W / 4 &&
           sn.pore_pressure[k] - S > 0.01 * pmax)
-        front = std::max(front, std::abs(r.pore_x[k] - xc));
+        lo = std::min(lo, r.pore_x[k]), hi = std::max(hi, r.pore_x[k]);
+    const double a0 = s.cracks[0].half_length;
+    double blo = xc - a0, bhi = xc + a0;
+    for (const fracsim::Event& e : r.events)
+      if (e.time <= sn.time * (1 + 1e-12) && std::abs(e.y - yc) < band &&
+          std::abs(e.x - xc) < W / 4)
+        blo = std::min(blo, e.x), bhi = std::max(bhi, e.x);
     v.t_snap.push_back(sn.time);
     v.w0.push_back(sn.uy[ia] - sn.uy[ib] - eps * (pk.y[ia] - pk.y[ib]));
-    v.front.push_back(front);
+    v.front.push_back(0.5 * (hi - lo));
+    v.broken.push_back(0.5 * (bhi - blo));
   }
   return v;
 }

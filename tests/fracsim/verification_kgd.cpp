@@ -212,7 +212,7 @@ TEST(KGD, ViscosityDominatedOnTheRegularLattice) {
 }
 
 // The growth toughness test (cases/verification/kgd_growth.yaml, one packing): the dry
-// notch-loaded crack grows stably through the KGD window. Measured (seed 3, 10-15 s): 10
+// notch-loaded crack grows stably through the KGD window. Measured (seed 3, 9 s): 10
 // advances with 1.2 <= a < 3 m, K 10.1-12.8 MPa m^0.5, mean 11.3; over ten packings (the slow
 // test) 10.1-15.6, mean K_R = 12.40. Asserted: at least 5 advances in the window (it grows
 // in steps, not in one run to the walls), the crack reaches W / 8 and stays short of W / 4,
@@ -236,9 +236,9 @@ TEST(KGD, GrowthToughnessByStableGrowth) {
   }
   EXPECT_GE(n, 5);
   ASSERT_GT(n, 0);
-  std::printf("%d advances in the window, mean K %.4g MPa m^0.5; last a before an advance %.3f m\n",
-              n, sum / n / 1e6, g.a.back());
+  std::printf("%d advances in the window, mean K %.4g MPa m^0.5; half-length at the end %.3f m\n",
+              n, sum / n / 1e6, g.a_final);
   EXPECT_LT(std::abs(sum / n / kr - 1), 0.15);
-  EXPECT_GE(g.a.back(), W / 8);
-  EXPECT_LT(g.a.back(), W / 4);
+  EXPECT_GE(g.a_final, W / 8);
+  EXPECT_LT(g.a_final, W / 4);
 }

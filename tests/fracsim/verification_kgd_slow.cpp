@@ -52,7 +52,7 @@ TEST(KGD, ToughnessDominatedVolumeControlled) {
 // advances with 2 a0 <= a < W / 8 (the KGD window). A continuum formula describes the
 // mean of a random medium, so the mean curve over the packings is held to the 15%
 // in half-length and pressure at every one of 40 volumes of the window; a single packing
-// grows stick-slip (arrests while K climbs to 1.6 K_R at a tough bond, then jumps) and its
+// grows stick-slip (arrests while K climbs to 1.4 K_R at a tough bond, then jumps) and its
 // largest errors are printed and recorded, not asserted (the test above asserts them for
 // seed 3, with the notch's K_Ic, and fails). Each run holds the balance (1e-8), and K_m > 4.
 TEST(KGD, ToughnessDominatedOverPackings) {
@@ -98,7 +98,8 @@ TEST(KGD, ToughnessDominatedOverPackings) {
         r.events.size(), 100 * c.mean_a, 100 * c.worst_a, 100 * c.mean_p, 100 * c.worst_p);
   }
   const kgd::MeanComparison m = kgd::compare_mean(s0, runs, kr);
-  EXPECT_GT(m.mean.K_m, 4.0);
+  ASSERT_EQ(m.mean.compared, 40) << "a run ended before the window's end";
+  EXPECT_GT(m.mean.K_m, 4.0);  // guards the scene's parameters (measured 41)
   EXPECT_LT(m.mean.worst_a, 0.15);
   EXPECT_LT(m.mean.worst_p, 0.15);
   RecordProperty("mean_curve_worst_half_length_error", std::to_string(m.mean.worst_a));
@@ -113,17 +114,17 @@ TEST(KGD, ToughnessDominatedOverPackings) {
 // times spaced evenly in log t over the window 2 a0 <= l(t) <= W / 8, each within the issue's
 // 20% of p(0) = 0.546 (mu' E'^2 / t)^(1/3), w(0) = 1.13 (mu' Q0^3 t^2 / E')^(1/6) and
 // l = 0.616 (E' Q0^3 t^4 / mu')^(1/6). K_m < 1 with the growth toughness (12.40 MPa m^0.5,
-// the test above). Each run holds the balance (1e-8). The single runs' errors are printed and
-// recorded, not asserted; the broken bonds' extent is printed only: the breaks spread in
-// wings beyond the fluid.
-// MEASURED 2026-12-21 (cases/verification/kgd_viscous_random.yaml with the binary of
-// efb8d68, the same definitions in Python): THE PRESSURE ASSERTION FAILS, left as is. Mean of
-// the ten: net pressure +5.6% to +22.5% (20% allowed), inlet opening -3.5% to +2.0%,
-// fluid-filled half-length -6.5% to +1.4%. Two packings carry the pressure: seeds 4 and 12
-// run +27% to +68% and +39% to +101% high. Their cracks are lopsided: at the end seed 12 is
-// wet from 0.25 m left of the source to 3.7 m right of it (a one-winged crack, whose fluid
-// flows twice as far as a symmetric one's), seed 4 3.5 m and 2.0 m (seed 3 1.6 and 3.1 m,
-// +1% to +24%). The other eight stay within -10% / +24%.
+// the test above). Each run holds the balance (1e-8). The single runs' largest errors are
+// printed and recorded, not asserted; the broken bonds' half-length is printed only: the
+// breaks spread in wings beyond the fluid.
+// MEASURED 2026-12-21 (cases/verification/kgd_viscous_seeds.py, the same definitions, on runs
+// with the binary of efb8d68): THE PRESSURE ASSERTION FAILS, left as is. Mean of the ten: net
+// pressure +5.6% to +22.5% (20% allowed), inlet opening -3.5% to +2.0%, fluid-filled
+// half-length -19.9% to -14.1% (its longer wing instead: -6.5% to +1.4%). Two packings carry
+// the pressure: seeds 4 and 12 run +27% to +68% and +39% to +101% high. Their cracks are
+// lopsided: at the end seed 12 is wet from 0.25 m left of the source to 3.7 m right of it (a
+// one-winged crack, whose fluid flows twice as far as a symmetric one's), seed 4 3.5 m and
+// 2.0 m (seed 3 1.6 and 3.1 m, +1% to +24%). The other eight stay within -10% / +24%.
 TEST(KGD, ViscosityDominatedOverPackings) {
   const std::string scene = FRACPIPE_SOURCE_DIR "/cases/verification/kgd_viscous_random.yaml";
   const std::string text = common::read_file(scene);
@@ -153,7 +154,7 @@ TEST(KGD, ViscosityDominatedOverPackings) {
   const double Q0 = s0.injections[0].rate / s0.thickness, mup = 12 * s0.viscosity;
   const double a0 = s0.cracks[0].half_length, W = s0.packing.box.width;
   const double Km = 4 * std::sqrt(2 / M_PI) * kr * std::pow(Ep * Ep * Ep * mup * Q0, -0.25);
-  EXPECT_LT(Km, 1.0);
+  EXPECT_LT(Km, 1.0);  // guards the scene's parameters (0.57)
   auto l_th = [&](double t) {
     return 0.616 * std::pow(Ep * Q0 * Q0 * Q0 * t * t * t * t / mup, 1.0 / 6);
   };
@@ -169,8 +170,9 @@ TEST(KGD, ViscosityDominatedOverPackings) {
   double worst_p = 0, worst_w = 0, worst_l = 0, runs_p = 0, runs_w = 0, runs_l = 0;
   for (int j = 0; j < samples; ++j) {
     const double t = t_lo * std::pow(t_hi / t_lo, double(j) / (samples - 1));
-    double p = 0, w0 = 0, l = 0;
+    double p = 0, w0 = 0, l = 0, broken = 0;
     for (const kgd::ViscousSeries& v : series) {
+      broken += kgd::interpolate(v.t_snap, v.broken, t) / n;
       const double pi = kgd::interpolate(v.t_step, v.p, t),
                    wi = kgd::interpolate(v.t_snap, v.w0, t);
       const double li = kgd::interpolate(v.t_snap, v.front, t);
@@ -181,9 +183,11 @@ TEST(KGD, ViscosityDominatedOverPackings) {
     }
     std::printf(
         "mean of %d, t %.4f s: net pressure %.3f MPa (exact %.3f, %+.1f%%), inlet opening %.3f mm "
-        "(exact %.3f, %+.1f%%), fluid-filled half-length %.3f m (exact %.3f, %+.1f%%)\n",
+        "(exact %.3f, %+.1f%%), fluid-filled half-length %.3f m (exact %.3f, %+.1f%%), broken "
+        "half-length %.3f m (%+.1f%%)\n",
         n, t, p / 1e6, p_th(t) / 1e6, 100 * (p / p_th(t) - 1), 1e3 * w0, 1e3 * w_th(t),
-        100 * (w0 / w_th(t) - 1), l, l_th(t), 100 * (l / l_th(t) - 1));
+        100 * (w0 / w_th(t) - 1), l, l_th(t), 100 * (l / l_th(t) - 1), broken,
+        100 * (broken / l_th(t) - 1));
     worst_p = std::max(worst_p, std::abs(p / p_th(t) - 1));
     worst_w = std::max(worst_w, std::abs(w0 / w_th(t) - 1));
     worst_l = std::max(worst_l, std::abs(l / l_th(t) - 1));
@@ -201,4 +205,6 @@ TEST(KGD, ViscosityDominatedOverPackings) {
   RecordProperty("mean_curve_worst_opening_error", std::to_string(worst_w));
   RecordProperty("mean_curve_worst_half_length_error", std::to_string(worst_l));
   RecordProperty("single_run_worst_pressure_error", std::to_string(runs_p));
+  RecordProperty("single_run_worst_opening_error", std::to_string(runs_w));
+  RecordProperty("single_run_worst_half_length_error", std::to_string(runs_l));
 }

@@ -39,8 +39,8 @@ class FixedPointAccelerator {
   void next(std::vector<double>& x, const std::vector<double>& fx);
   // Columns of the quasi-Newton history in use after the last call (0 for the others).
   int columns() const { return columns_used_; }
-  // Times the quasi-Newton step was not finite or not a descent and a relaxed step was
-  // taken instead.
+  // Times the quasi-Newton step was not finite or too large (over 1e3 x the residual's scale)
+  // and a relaxed step was taken instead.
   long fallbacks() const { return fallbacks_; }
   // Times a quasi-Newton step left the residual unchanged and the history was dropped.
   long restarts() const { return restarts_; }
