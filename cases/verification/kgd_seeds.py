@@ -39,8 +39,9 @@ def qty(v):
     return float(str(v).split()[0])
 
 
-def run(fracsim, scene_text, seed, out):
-    d = os.path.join(out, f"seed{seed}")
+def run(fracsim, scene_text, seed, out, prefix="seed", who="kgd_seeds"):
+    """`fracsim run` of scene_text with `seed` into OUT/<prefix><seed>/ (kept if finished)."""
+    d = os.path.join(out, f"{prefix}{seed}")
     if os.path.exists(os.path.join(d, "summary.json")):
         return d
     os.makedirs(d, exist_ok=True)
@@ -51,7 +52,7 @@ def run(fracsim, scene_text, seed, out):
     with open(log, "w") as lf:
         rc = subprocess.call([fracsim, "run", scene, "--out", d, "--quiet"], stdout=lf, stderr=lf)
     if rc != 0:
-        sys.exit(f"kgd_seeds: seed {seed} failed (exit {rc}); its log: {log}")
+        sys.exit(f"{who}: {prefix} {seed} failed (exit {rc}); its log: {log}")
     return d
 
 
@@ -63,18 +64,7 @@ def growth(fracsim, seed, out):
     xc = qty(sc["cracks"][0]["center"][0])
     value, unit = str(sc["cracks"][0]["pressure"]).split()
     pmax = float(value) * {"Pa": 1.0, "kPa": 1e3, "MPa": 1e6, "GPa": 1e9}[unit]
-    d = os.path.join(out, f"growth{seed}")
-    if not os.path.exists(os.path.join(d, "summary.json")):
-        os.makedirs(d, exist_ok=True)
-        scene = os.path.join(d, "scene.yaml")
-        with open(scene, "w") as f:
-            f.write(re.sub(r"(?m)^seed: [0-9]+", f"seed: {seed}", text))
-        log = os.path.join(d, "log.txt")
-        with open(log, "w") as lf:
-            rc = subprocess.call([fracsim, "run", scene, "--out", d, "--quiet"], stdout=lf,
-                                 stderr=lf)
-        if rc != 0:
-            sys.exit(f"kgd_seeds: growth test seed {seed} failed (exit {rc}); its log: {log}")
+    d = run(fracsim, text, seed, out, prefix="growth")
     f = h5py.File(os.path.join(d, "result.h5"), "r")
     t = f["events/time"][:]
     x = f["events/x"][:]

@@ -21,13 +21,14 @@ import argparse
 import concurrent.futures as cf
 import json
 import os
-import re
-import subprocess
 import sys
 
 import h5py
 import numpy as np
 import yaml
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from kgd_seeds import run  # noqa: E402  (one runner for both scripts)
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
@@ -40,22 +41,6 @@ def qty(v):
     if unit not in UNITS:
         sys.exit(f"kgd_viscous_seeds: unit '{unit}' of '{v}' not known here")
     return float(value) * UNITS[unit]
-
-
-def run(fracsim, text, seed, out):
-    d = os.path.join(out, f"seed{seed}")
-    if os.path.exists(os.path.join(d, "summary.json")):
-        return d
-    os.makedirs(d, exist_ok=True)
-    scene = os.path.join(d, "scene.yaml")
-    with open(scene, "w") as f:
-        f.write(re.sub(r"(?m)^seed: [0-9]+", f"seed: {seed}", text))
-    log = os.path.join(d, "log.txt")
-    with open(log, "w") as lf:
-        rc = subprocess.call([fracsim, "run", scene, "--out", d, "--quiet"], stdout=lf, stderr=lf)
-    if rc != 0:
-        sys.exit(f"kgd_viscous_seeds: seed {seed} failed (exit {rc}); its log: {log}")
-    return d
 
 
 def measure(d, xc, yc, W, S, band=0.3):
@@ -106,7 +91,8 @@ def main():
     Q0 = qty(sc["injection"][0]["rate"]) / qty(sc["domain"].get("thickness", "1 m"))
     os.makedirs(o.out, exist_ok=True)
     with cf.ThreadPoolExecutor(o.jobs) as ex:
-        dirs = list(ex.map(lambda sd: run(o.fracsim, text, sd, o.out), seeds))
+        dirs = list(ex.map(lambda sd: run(o.fracsim, text, sd, o.out, who="kgd_viscous_seeds"),
+                           seeds))
     runs = [measure(d, xc, yc, W, S) for d in dirs]
     Ep = np.mean([r[0] for r in runs])
     l_th = lambda t: 0.616 * (Ep * Q0**3 * t**4 / mup) ** (1 / 6)
