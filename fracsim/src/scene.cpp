@@ -261,8 +261,9 @@ const common::Schema& scene_schema() {
               "has none (it jumps where wet throats, contacts or cavitated pores switch) and "
               "kept returning the same iterate. Measured (docs/benchmarks.md section 5): the "
               "18 chapter 3 test scenes 147 unconverged rounds against 193, 4% fewer passes; "
-              "the full-resolution 60 ft pair at ratio 0.9, 18 against 30, 6% fewer passes. "
-              "Off by default until the slow tests are rerun with it.");
+              "the full-resolution 60 ft pair at ratio 0.9, 18 against 30, 6% fewer passes; "
+              "but the ten KGD packings of kgd.yaml 28 against 19, 3% more passes. Off by "
+              "default until the slow tests are rerun with it.");
     s.list("injection", "Point sources (seed ch. 4): fluid injected into the pore at a point.");
     s.vector("injection[].at", kLength, 2, std::nullopt, "Where [x, y].").required = true;
     auto& rate = s.quantity("injection[].rate", common::dim::kRate, std::nullopt,
