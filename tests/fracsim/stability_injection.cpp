@@ -358,3 +358,35 @@ TEST(Injection, FixedStressCouplingKeepsTheFixedPoint) {
   std::printf("viscous burst with fixed stress: %zu breaks, %ld bursts kept, %ld passes\n",
               burst.events.size(), burst.unstable_bursts, burst.coupling_passes);
 }
+
+// flow.coupling.restart_stagnant on the chapter 3 test scene whose rounds stall most
+// (cases/ch3/test/two_laterals_offset_100ft.yaml, where the stagnating quasi-Newton steps
+// were traced): with the key the run still ends finite and conserving, restarts at least
+// once, and ends fewer rounds unconverged. Measured 2026-12-21: 56 unconverged rounds and
+// 1 458 passes without, 39 and 1 269 with (13 restarts); asserted: fewer unconverged rounds,
+// by at least 5 (a margin under the 17 measured).
+TEST(Injection, StagnantQuasiNewtonRestartsEndFewerRoundsUnconverged) {
+  const std::string file = FRACPIPE_SOURCE_DIR "/cases/ch3/test/two_laterals_offset_100ft.yaml";
+  std::string text = common::read_file(file);
+  const std::string from = "flow: {residual_aperture: 10 um}";
+  const std::size_t at = text.find(from);
+  ASSERT_NE(at, std::string::npos) << file << " has no '" << from << "'";
+  const RunResult off = run_quiet(text, file);
+  text.replace(at, from.size(),
+               "flow: {residual_aperture: 10 um, coupling: {restart_stagnant: true}}");
+  const RunResult on = run_quiet(text, file);
+  std::printf(
+      "restart_stagnant off: %ld unconverged rounds, %ld passes; on: %ld, %ld, %ld "
+      "restarts\n",
+      off.coupling_unconverged, off.coupling_passes, on.coupling_unconverged, on.coupling_passes,
+      on.coupling_restarts);
+  EXPECT_EQ(off.coupling_restarts, 0);
+  EXPECT_GT(on.coupling_restarts, 0);
+  EXPECT_NEAR(on.end_time, off.end_time, 1e-9);
+  EXPECT_LE(on.max_mass_balance_error, 1e-8);
+  EXPECT_LE(on.cumulative_mass_balance_error, 1e-8);
+  for (const WellboreSeries& w : on.wellbores)
+    for (double v : w.pressure) ASSERT_TRUE(std::isfinite(v));
+  for (double v : on.pore_pressure) ASSERT_TRUE(std::isfinite(v));
+  EXPECT_LE(on.coupling_unconverged + 5, off.coupling_unconverged);
+}
