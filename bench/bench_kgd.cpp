@@ -137,6 +137,9 @@ int main(int argc, char** argv) {
        ", coupling: {relaxation: 1.0}", "5 s"},
       {"nofs", "coupling fixed_stress false (the plain flow answer; true default)", "",
        ", coupling: {fixed_stress: false}", "5 s"},
+      {"restart",
+       "coupling restart_stagnant true (stagnant quasi-Newton steps restart; false default)", "",
+       ", coupling: {restart_stagnant: true}", "5 s"},
       {"grow3", "time.growth 3 (the step after a step without breaks; 1.5 default)", "", "",
        "5 s, growth: 3"},
       {"dt20", "max_step 20 s", "", "", "20 s"}};

@@ -39,6 +39,13 @@ def qty(v):
     return float(str(v).split()[0])
 
 
+def formulas(Ep, kic):
+    """Volume-controlled toughness KGD: a(V) and p(V) for E' and K_Ic (G_c = K_Ic^2 / E')."""
+    Gc = kic**2 / Ep
+    return (lambda V: np.cbrt(Ep * V * V / (4 * np.pi * Gc)),
+            lambda V: np.cbrt(2 * Ep * Gc * Gc / (np.pi * V)))
+
+
 def run(fracsim, scene_text, seed, out, prefix="seed", who="kgd_seeds"):
     """`fracsim run` of scene_text with `seed` into OUT/<prefix><seed>/ (kept if finished)."""
     d = os.path.join(out, f"{prefix}{seed}")
@@ -135,8 +142,7 @@ def main():
               f"over {len(pooled)} advances with {2 * a0:g} <= a < {W / 8:g} m, seeds {o.seeds}")
     Ep = np.mean([r[0]["elastic"]["plane_strain_modulus_Pa"] for r in runs])
     Gc = o.kic**2 / Ep
-    a_th = lambda V: np.cbrt(Ep * V * V / (4 * np.pi * Gc))
-    p_th = lambda V: np.cbrt(2 * Ep * Gc * Gc / (np.pi * V))
+    a_th, p_th = formulas(Ep, o.kic)
     # the window in V: 2 a0 <= a_th(V) <= W/8
     V_lo = np.sqrt(4 * np.pi * Gc * (2 * a0) ** 3 / Ep)
     V_hi = np.sqrt(4 * np.pi * Gc * (W / 8) ** 3 / Ep)

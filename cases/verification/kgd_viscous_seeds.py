@@ -43,6 +43,26 @@ def qty(v):
     return float(value) * UNITS[unit]
 
 
+def scene_params(text):
+    """The numbers of a viscous KGD scene: notch centre, a0, block width, the stress across the
+    crack S, mu' = 12 mu and Q0 (rate per unit height)."""
+    sc = yaml.safe_load(text)
+    xc, yc = (qty(v) for v in sc["cracks"][0]["center"])
+    return dict(xc=xc, yc=yc, a0=qty(sc["cracks"][0]["length"]) / 2,
+                W=qty(sc["domain"]["width"]),
+                S=qty(sc.get("stress", {}).get("s_hmax", "0 MPa")),
+                mup=12 * qty(sc["fluid"]["viscosity"]),
+                Q0=qty(sc["injection"][0]["rate"]) / qty(sc["domain"].get("thickness", "1 m")))
+
+
+def mvertex(Ep, Q0, mup):
+    """The M-vertex l(t), w(0)(t), p(0)(t), and the time l reaches L."""
+    return (lambda t: 0.616 * (Ep * Q0**3 * t**4 / mup) ** (1 / 6),
+            lambda t: 1.13 * (mup * Q0**3 * t**2 / Ep) ** (1 / 6),
+            lambda t: 0.546 * (mup * Ep**2 / t) ** (1 / 3),
+            lambda L: (L / 0.616) ** 1.5 * (mup / (Ep * Q0**3)) ** 0.25)
+
+
 def measure(d, xc, yc, W, S, band=0.3):
     f = h5py.File(os.path.join(d, "result.h5"), "r")
     s = json.load(open(os.path.join(d, "summary.json")))
@@ -82,23 +102,15 @@ def main():
     o = ap.parse_args()
     seeds = [int(x) for x in o.seeds.split(",")]
     text = open(o.scene).read()
-    sc = yaml.safe_load(text)
-    xc, yc = (qty(v) for v in sc["cracks"][0]["center"])
-    a0 = qty(sc["cracks"][0]["length"]) / 2
-    W = qty(sc["domain"]["width"])
-    S = qty(sc.get("stress", {}).get("s_hmax", "0 MPa"))
-    mup = 12 * qty(sc["fluid"]["viscosity"])
-    Q0 = qty(sc["injection"][0]["rate"]) / qty(sc["domain"].get("thickness", "1 m"))
+    sp = scene_params(text)
+    xc, yc, a0, W, S = sp["xc"], sp["yc"], sp["a0"], sp["W"], sp["S"]
     os.makedirs(o.out, exist_ok=True)
     with cf.ThreadPoolExecutor(o.jobs) as ex:
         dirs = list(ex.map(lambda sd: run(o.fracsim, text, sd, o.out, who="kgd_viscous_seeds"),
                            seeds))
     runs = [measure(d, xc, yc, W, S) for d in dirs]
     Ep = np.mean([r[0] for r in runs])
-    l_th = lambda t: 0.616 * (Ep * Q0**3 * t**4 / mup) ** (1 / 6)
-    w_th = lambda t: 1.13 * (mup * Q0**3 * t**2 / Ep) ** (1 / 6)
-    p_th = lambda t: 0.546 * (mup * Ep**2 / t) ** (1 / 3)
-    t_of = lambda L: (L / 0.616) ** 1.5 * (mup / (Ep * Q0**3)) ** 0.25
+    l_th, w_th, p_th, t_of = mvertex(Ep, sp["Q0"], sp["mup"])
     t_lo, t_hi = t_of(2 * a0), min(t_of(W / 8), min(r[5][-1] for r in runs))
     if not t_lo < t_hi:
         sys.exit("kgd_viscous_seeds: a run ended before the window")

@@ -55,8 +55,6 @@ def main():
     kr = np.concatenate([g[(g[:, 0] >= 2 * a0) & (g[:, 0] < W / 8), 1] for g in adv]).mean()
     runs = [kgd_seeds.state(os.path.join(o.tough, f"seed{s}"), a0, xc) for s in seeds]
     Ep = np.mean([r[0]["elastic"]["plane_strain_modulus_Pa"] for r in runs])
-    a_th = lambda V, K: np.cbrt(Ep * V * V / (4 * np.pi * K * K / Ep))
-    p_th = lambda V, K: np.cbrt(2 * Ep * (K * K / Ep) ** 2 / (np.pi * V))
     V_lo = np.sqrt(4 * np.pi * kr**2 / Ep * (2 * a0) ** 3 / Ep)
     V_hi = min(np.sqrt(4 * np.pi * kr**2 / Ep * (W / 8) ** 3 / Ep),
                min(Q0 * r[1][-1] for r in runs))
@@ -71,12 +69,12 @@ def main():
         P.append(p[k])
         ax[0, 0].step(V * 1e3, a, where="post", color="0.75", lw=0.8)
         ax[0, 1].step(V * 1e3, p / 1e6, where="post", color="0.75", lw=0.8)
-    for j, (q, f, unit) in enumerate([(np.mean(A, 0), a_th, 1.0), (np.mean(P, 0), p_th, 1e6)]):
+    for j, (q, unit) in enumerate([(np.mean(A, 0), 1.0), (np.mean(P, 0), 1e6)]):
         a_ = ax[0, j]
         a_.plot(Vs * 1e3, q / unit, "k", lw=2.2, label=f"mean of {len(runs)} packings")
-        a_.plot(Vs * 1e3, f(Vs, kr) / unit, "C3--", lw=1.6,
+        a_.plot(Vs * 1e3, kgd_seeds.formulas(Ep, kr)[j](Vs) / unit, "C3--", lw=1.6,
                 label=f"KGD at K_R = {kr / 1e6:.2f} MPa m$^{{0.5}}$ (growth test)")
-        a_.plot(Vs * 1e3, f(Vs, KIC_NOTCH) / unit, "C0:", lw=1.6,
+        a_.plot(Vs * 1e3, kgd_seeds.formulas(Ep, KIC_NOTCH)[j](Vs) / unit, "C0:", lw=1.6,
                 label=f"KGD at K_Ic = {KIC_NOTCH / 1e6:.2f} (notch test)")
         a_.axvspan(V_lo * 1e3, V_hi * 1e3, color="C2", alpha=0.07, lw=0)
         a_.set_xscale("log")
@@ -92,21 +90,12 @@ def main():
     ax[0, 1].set_title("toughness dominated: pressure (thin: each packing)")
     ax[0, 0].legend(fontsize=8, loc="upper left")
 
-    vs = yaml.safe_load(open(os.path.join(HERE, "kgd_viscous_random.yaml")))
-    xv, yv = (kgd_seeds.qty(v) for v in vs["cracks"][0]["center"])
-    Wv = kgd_seeds.qty(vs["domain"]["width"])
-    S = kgd_viscous_seeds.qty(vs.get("stress", {}).get("s_hmax", "0 MPa"))
-    mup = 12 * kgd_viscous_seeds.qty(vs["fluid"]["viscosity"])
-    Qv = kgd_viscous_seeds.qty(vs["injection"][0]["rate"]) / kgd_seeds.qty(
-        vs["domain"].get("thickness", "1 m"))
-    vr = [kgd_viscous_seeds.measure(os.path.join(o.viscous, f"seed{s}"), xv, yv, Wv, S)
-          for s in seeds]
-    Ev = np.mean([r[0] for r in vr])
-    l_th = lambda t: 0.616 * (Ev * Qv**3 * t**4 / mup) ** (1 / 6)
-    w_th = lambda t: 1.13 * (mup * Qv**3 * t**2 / Ev) ** (1 / 6)
-    pv_th = lambda t: 0.546 * (mup * Ev**2 / t) ** (1 / 3)
-    t_of = lambda L: (L / 0.616) ** 1.5 * (mup / (Ev * Qv**3)) ** 0.25
-    t_lo, t_hi = t_of(2 * a0), min(t_of(Wv / 8), min(r[5][-1] for r in vr))
+    sp = kgd_viscous_seeds.scene_params(open(os.path.join(HERE, "kgd_viscous_random.yaml")).read())
+    vr = [kgd_viscous_seeds.measure(os.path.join(o.viscous, f"seed{s}"), sp["xc"], sp["yc"],
+                                    sp["W"], sp["S"]) for s in seeds]
+    l_th, w_th, pv_th, t_of = kgd_viscous_seeds.mvertex(np.mean([r[0] for r in vr]), sp["Q0"],
+                                                        sp["mup"])
+    t_lo, t_hi = t_of(2 * sp["a0"]), min(t_of(sp["W"] / 8), min(r[5][-1] for r in vr))
     ts = np.geomspace(t_lo, t_hi, 30)
     Pm, Lm, Wm = [], [], []
     for E, T, L, Lw, W0, tw, pw in vr:

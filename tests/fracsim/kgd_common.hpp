@@ -27,6 +27,34 @@ inline std::string replace_line(std::string text, const std::string& key, const 
   return text.substr(0, at + 1) + line + text.substr(end);
 }
 
+// A run in-process, as `fracsim run --quiet` without the packing cache.
+inline fracsim::RunResult run_quiet(const fracsim::Scene& s) {
+  fracsim::RunOptions o;
+  o.cache_dir = "-";
+  o.quiet = true;
+  return fracsim::simulate(s, o);
+}
+
+// The scene `text` (read from `file`) with its `seed:` line set to `seed`.
+inline fracsim::Scene with_seed(const std::string& text, const std::string& file, int seed) {
+  return fracsim::parse_scene(replace_line(text, "seed:", fmt::format("seed: {}", seed)), file);
+}
+
+// The zero-toughness viscous KGD (M-vertex; DESIGN 7): half-length, inlet opening and net
+// inlet pressure at time t, and the time the half-length reaches L, for E', Q0 (total rate
+// per unit height) and mu' = 12 mu.
+struct MVertex {
+  double Ep, Q0, mup;
+  double l(double t) const {
+    return 0.616 * std::pow(Ep * Q0 * Q0 * Q0 * t * t * t * t / mup, 1.0 / 6);
+  }
+  double w(double t) const { return 1.13 * std::pow(mup * Q0 * Q0 * Q0 * t * t / Ep, 1.0 / 6); }
+  double p(double t) const { return 0.546 * std::cbrt(mup * Ep * Ep / t); }
+  double t_of(double L) const {
+    return std::pow(L / 0.616, 1.5) * std::pow(mup / (Ep * Q0 * Q0 * Q0), 0.25);
+  }
+};
+
 struct KicRun {
   double a = 0, p_c = 0, resolution = 0, k_ic = 0;
   std::size_t particles = 0;
@@ -50,11 +78,7 @@ inline KicRun measure_kic(const std::string& scene, double a, int seed, double k
                                   "pressure: {2} Pa}}",
                                   w / 2, 2 * a, pmax));
   text = replace_line(text, "load:", fmt::format("load: {{steps: {}}}", steps));
-  fracsim::Scene s = fracsim::parse_scene(text, scene);
-  fracsim::RunOptions o;
-  o.cache_dir = "-";
-  o.quiet = true;
-  const fracsim::RunResult r = fracsim::simulate(s, o);
+  const fracsim::RunResult r = run_quiet(fracsim::parse_scene(text, scene));
   KicRun k;
   k.a = a;
   k.seed = seed;
@@ -82,13 +106,8 @@ struct GrowthRun {
 };
 
 inline GrowthRun measure_growth_toughness(const std::string& scene, int seed) {
-  std::string text = common::read_file(scene);
-  text = replace_line(text, "seed:", fmt::format("seed: {}", seed));
-  const fracsim::Scene s = fracsim::parse_scene(text, scene);
-  fracsim::RunOptions o;
-  o.cache_dir = "-";
-  o.quiet = true;
-  const fracsim::RunResult r = fracsim::simulate(s, o);
+  const fracsim::Scene s = with_seed(common::read_file(scene), scene, seed);
+  const fracsim::RunResult r = run_quiet(s);
   GrowthRun g;
   g.seed = seed;
   g.particles = r.packing.size();
@@ -335,10 +354,7 @@ inline double interpolate(const std::vector<double>& x, const std::vector<double
 inline void check_toughness_kgd(const std::string& scene, double kic, fracsim::Scene* s_out,
                                 fracsim::RunResult* r_out) {
   const fracsim::Scene s = fracsim::load_scene(scene);
-  fracsim::RunOptions o;
-  o.cache_dir = "-";
-  o.quiet = true;
-  const fracsim::RunResult r = fracsim::simulate(s, o);
+  const fracsim::RunResult r = run_quiet(s);
   *s_out = s;
   *r_out = r;
   ASSERT_EQ(r.wellbores.size(), 1u);

@@ -118,17 +118,14 @@ TEST(KGD, ToughnessDominatedOnTheRegularLattice) {
 // 385 of 511 breaks were off it).
 // MEASURED 2026-12-21 (14c4090, 192 s): K_m = 0.448 (with the unconfined K_Ic; the tip bonds'
 // in-situ precompression may raise it to about 0.56), 178 breaks in 143 steps, none more than
-// 0.3 m off the line, 117 of them in the neighbouring row gaps; worst net pressure 6.1%, inlet
-// opening 11.6% (-11.6% to -7.7%), fluid-filled half-length 13.3% (-13.3% to -4.7%); the broken
-// bonds reach 31-101% beyond l.
+// 0.3 m off the line, 117 of them in the neighbouring row gaps; worst net pressure 5.6% (6.1% at
+// 14c4090), inlet opening 11.6% (-11.6% to -7.7%), fluid-filled half-length 13.3% (-13.3% to
+// -4.7%); the broken bonds reach 31-101% beyond l.
 TEST(KGD, ViscosityDominatedOnTheRegularLattice) {
   const double kic = hexagonal_kic();
   ASSERT_GT(kic, 0);
   const Scene s = load_scene(FRACPIPE_SOURCE_DIR "/cases/verification/kgd_viscous_hexagonal.yaml");
-  RunOptions o;
-  o.cache_dir = "-";
-  o.quiet = true;
-  const RunResult r = simulate(s, o);
+  const RunResult r = kgd::run_quiet(s);
   ASSERT_EQ(r.wellbores.size(), 1u);
   EXPECT_LE(r.max_mass_balance_error, 1e-8);
   const double Ep = r.calibration.measured.plane_strain_modulus;
@@ -139,14 +136,10 @@ TEST(KGD, ViscosityDominatedOnTheRegularLattice) {
       "breaks, %ld steps\n",
       r.packing.size(), Ep / 1e9, kic / 1e6, Km, r.events.size(), r.flow_steps);
   EXPECT_LT(Km, 1.0);  // viscosity dominated (Detournay 2004: K_m < ~1)
-  auto l_th = [&](double t) {
-    return 0.616 * std::pow(Ep * Q0 * Q0 * Q0 * t * t * t * t / mup, 1.0 / 6);
-  };
-  auto w_th = [&](double t) { return 1.13 * std::pow(mup * Q0 * Q0 * Q0 * t * t / Ep, 1.0 / 6); };
-  auto p_th = [&](double t) { return 0.546 * std::cbrt(mup * Ep * Ep / t); };
+  const kgd::MVertex mv{Ep, Q0, mup};
   const double a0 = s.cracks[0].half_length, xc = s.cracks[0].cx, yc = s.cracks[0].cy;
   const double W = s.packing.box.width, S = s.s_hmax, rr = s.packing.r_max;
-  auto in_window = [&](double t) { return l_th(t) >= 2 * a0 && l_th(t) <= W / 8; };
+  auto in_window = [&](double t) { return mv.l(t) >= 2 * a0 && mv.l(t) <= W / 8; };
   int off_line = 0;
   for (const Event& e : r.events) off_line += std::abs(e.y - yc) > 0.3;
   EXPECT_EQ(off_line, 0) << "breaks more than 0.3 m off the notch line: the crack branched";
@@ -157,7 +150,7 @@ TEST(KGD, ViscosityDominatedOnTheRegularLattice) {
   for (std::size_t k = 0; k < w.time.size(); ++k) {
     if (!in_window(w.time[k])) continue;
     ++np;
-    worst_p = std::max(worst_p, std::abs((w.pressure[k] - S) / p_th(w.time[k]) - 1));
+    worst_p = std::max(worst_p, std::abs((w.pressure[k] - S) / mv.p(w.time[k]) - 1));
   }
   // The inlet pair and its twin 8 m along the rows (the lattice repeats every 2 r).
   const Packing& pk = r.packing;
@@ -187,7 +180,7 @@ TEST(KGD, ViscosityDominatedOnTheRegularLattice) {
         front = std::max(front, std::abs(r.pore_x[k] - xc));
     for (const Event& e : r.events)
       if (e.time <= sn.time * (1 + 1e-12)) broken = std::max(broken, std::abs(e.x - xc));
-    const double L = l_th(sn.time), Wt = w_th(sn.time);
+    const double L = mv.l(sn.time), Wt = mv.w(sn.time);
     std::printf(
         "t %.4f s: fluid front %.3f m, l %.3f m (%+.1f%%); inlet opening %.3f mm (exact "
         "%.3f, %+.1f%%); broken to %.3f m (%+.1f%% of l)\n",

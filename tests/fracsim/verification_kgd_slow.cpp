@@ -83,12 +83,8 @@ TEST(KGD, ToughnessDominatedOverPackings) {
 
   std::vector<RunResult> runs;
   for (int seed = 3; seed <= 12; ++seed) {
-    const Scene s =
-        parse_scene(kgd::replace_line(text, "seed:", fmt::format("seed: {}", seed)), scene);
-    RunOptions o;
-    o.cache_dir = "-";
-    o.quiet = true;
-    runs.push_back(simulate(s, o));
+    const Scene s = kgd::with_seed(text, scene, seed);
+    runs.push_back(kgd::run_quiet(s));
     const RunResult& r = runs.back();
     ASSERT_EQ(r.wellbores.size(), 1u);
     EXPECT_LE(r.max_mass_balance_error, 1e-8) << "seed " << seed;
@@ -134,12 +130,8 @@ TEST(KGD, ViscosityDominatedOverPackings) {
   double Ep = 0, t_end = 1e300;
   const int n = 10;
   for (int seed = 3; seed < 3 + n; ++seed) {
-    const Scene s =
-        parse_scene(kgd::replace_line(text, "seed:", fmt::format("seed: {}", seed)), scene);
-    RunOptions o;
-    o.cache_dir = "-";
-    o.quiet = true;
-    const RunResult r = simulate(s, o);
+    const Scene s = kgd::with_seed(text, scene, seed);
+    const RunResult r = kgd::run_quiet(s);
     ASSERT_EQ(r.wellbores.size(), 1u);
     EXPECT_LE(r.max_mass_balance_error, 1e-8) << "seed " << seed;
     Ep += r.calibration.measured.plane_strain_modulus / n;
@@ -155,16 +147,8 @@ TEST(KGD, ViscosityDominatedOverPackings) {
   const double a0 = s0.cracks[0].half_length, W = s0.packing.box.width;
   const double Km = 4 * std::sqrt(2 / M_PI) * kr * std::pow(Ep * Ep * Ep * mup * Q0, -0.25);
   EXPECT_LT(Km, 1.0);  // guards the scene's parameters (0.57)
-  auto l_th = [&](double t) {
-    return 0.616 * std::pow(Ep * Q0 * Q0 * Q0 * t * t * t * t / mup, 1.0 / 6);
-  };
-  auto w_th = [&](double t) { return 1.13 * std::pow(mup * Q0 * Q0 * Q0 * t * t / Ep, 1.0 / 6); };
-  auto p_th = [&](double t) { return 0.546 * std::cbrt(mup * Ep * Ep / t); };
-  // l(t) = L at t = (L / 0.616)^(3/2) (mu' / (E' Q0^3))^(1/4)
-  auto t_of = [&](double L) {
-    return std::pow(L / 0.616, 1.5) * std::pow(mup / (Ep * Q0 * Q0 * Q0), 0.25);
-  };
-  const double t_lo = t_of(2 * a0), t_hi = std::min(t_of(W / 8), t_end);
+  const kgd::MVertex mv{Ep, Q0, mup};
+  const double t_lo = mv.t_of(2 * a0), t_hi = std::min(mv.t_of(W / 8), t_end);
   ASSERT_LT(t_lo, t_hi);
   const int samples = 30;
   double worst_p = 0, worst_w = 0, worst_l = 0, runs_p = 0, runs_w = 0, runs_l = 0;
@@ -176,21 +160,21 @@ TEST(KGD, ViscosityDominatedOverPackings) {
       const double pi = kgd::interpolate(v.t_step, v.p, t),
                    wi = kgd::interpolate(v.t_snap, v.w0, t);
       const double li = kgd::interpolate(v.t_snap, v.front, t);
-      runs_p = std::max(runs_p, std::abs(pi / p_th(t) - 1));
-      runs_w = std::max(runs_w, std::abs(wi / w_th(t) - 1));
-      runs_l = std::max(runs_l, std::abs(li / l_th(t) - 1));
+      runs_p = std::max(runs_p, std::abs(pi / mv.p(t) - 1));
+      runs_w = std::max(runs_w, std::abs(wi / mv.w(t) - 1));
+      runs_l = std::max(runs_l, std::abs(li / mv.l(t) - 1));
       p += pi / n, w0 += wi / n, l += li / n;
     }
     std::printf(
         "mean of %d, t %.4f s: net pressure %.3f MPa (exact %.3f, %+.1f%%), inlet opening %.3f mm "
         "(exact %.3f, %+.1f%%), fluid-filled half-length %.3f m (exact %.3f, %+.1f%%), broken "
         "half-length %.3f m (%+.1f%%)\n",
-        n, t, p / 1e6, p_th(t) / 1e6, 100 * (p / p_th(t) - 1), 1e3 * w0, 1e3 * w_th(t),
-        100 * (w0 / w_th(t) - 1), l, l_th(t), 100 * (l / l_th(t) - 1), broken,
-        100 * (broken / l_th(t) - 1));
-    worst_p = std::max(worst_p, std::abs(p / p_th(t) - 1));
-    worst_w = std::max(worst_w, std::abs(w0 / w_th(t) - 1));
-    worst_l = std::max(worst_l, std::abs(l / l_th(t) - 1));
+        n, t, p / 1e6, mv.p(t) / 1e6, 100 * (p / mv.p(t) - 1), 1e3 * w0, 1e3 * mv.w(t),
+        100 * (w0 / mv.w(t) - 1), l, mv.l(t), 100 * (l / mv.l(t) - 1), broken,
+        100 * (broken / mv.l(t) - 1));
+    worst_p = std::max(worst_p, std::abs(p / mv.p(t) - 1));
+    worst_w = std::max(worst_w, std::abs(w0 / mv.w(t) - 1));
+    worst_l = std::max(worst_l, std::abs(l / mv.l(t) - 1));
   }
   std::printf(
       "viscous KGD, mean of %d packings, K_m = %.3g, window t %.3f-%.3f s: largest error net "
