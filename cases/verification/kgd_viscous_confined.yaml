@@ -6,7 +6,10 @@
 # Compare the net pressure p - S with p(0) = 0.546 (mu' E'^2 / t)^(1/3), the inlet opening
 # (snapshots, less the in-situ strain) with w(0) = 1.13 (mu' Q0^3 t^2 / E')^(1/6) and the
 # crack's half-length with l = 0.616 (E' Q0^3 t^4 / mu')^(1/6), mu' = 12 mu.
-# failure_strain: induced keeps the unconfined toughness (total adds ~S sqrt(2 pi d)).
+# failure_strain: induced keeps the unconfined toughness (total adds ~S sqrt(2 pi d)), but
+# with fluid in the crack it breaks the notch's face bonds from about 3 E eps_c = 36 MPa,
+# below the closure stress (Confinement.FilledNotchAtOrBelowItsClosureBreaksNoBond;
+# fracsim warns): this scene records why the confined check cannot be made here.
 seed: 3
 domain: {width: 24 m, height: 24 m, thickness: 1 m, boundary: walls}
 particles: {r_min: 0.08 m, r_max: 0.12 m}

@@ -381,6 +381,13 @@ RunResult simulate(const Scene& scene, const RunOptions& opt) {
     if (scene.failure_from_in_situ) {
       m.failure_reference = u;
       r.effects.push_back("failure_strain_induced");
+      if (scene.has_flow())
+        spdlog::warn(
+            "mechanics.failure_strain: induced with fluid in the cracks: a crack pore's pressure "
+            "stretches the intact bonds beside it, and this criterion does not set their in-situ "
+            "compression against it, so face bonds break below the closure stress (measured: a "
+            "notch filled at half its 100 MPa closure, 4 bonds; with total, none; "
+            "docs/verification.md). Use total for fluid-driven fractures under confinement");
     }
     // Bonds the in-situ stress alone takes past the failure criterion: the rock cannot carry
     // that stress there; they break as the rock settles, before pumping (run_coupled).

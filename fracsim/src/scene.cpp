@@ -117,7 +117,10 @@ const common::Schema& scene_schema() {
              "stress left, as linear fracture mechanics superposes it (net pressure "
              "independent of the confinement; but a bond can then fail while still in "
              "compression where a fracture relieves the confinement: measured on the "
-             "chapter 3 scenes as a cloud of breaks around the fractures).");
+             "chapter 3 scenes as a cloud of breaks around the fractures; with fluid in the "
+             "cracks a crack pore's pressure stretches the face bonds beside it, which then "
+             "break below the closure stress: measured, a notch filled at half its closure; "
+             "fracsim warns).");
     s.boolean("mechanics.calibrate_poisson", true,
               "Tune the beam shear ratio toward the Poisson ratio (where reachable).");
     auto& sr =

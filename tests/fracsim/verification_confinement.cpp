@@ -65,3 +65,59 @@ TEST(Confinement, InducedStrainKeepsTheNetInitiationPressure) {
   // half the estimate S / (E' eps_c) = 0.8 shows up.
   EXPECT_GT(ratio_total, 1.4);
 }
+
+// A fluid-filled notch at or below its closure stress: in a continuum the fluid only takes
+// over the load the closed faces carried, and nothing changes. cases/verification/
+// kgd_small.yaml's 0.8 m notch (3 709 discs) at 100 MPa all round, filled at 50 and 100 MPa
+// before pumping (cracks[].fluid_pressure), 10 ms at 1e-9 m^3/s. With the total-strain
+// criterion no bond breaks (measured 2026-12-25: 0 and 0; 0.3 s each). With `induced` the
+// face bonds break at half the closure stress (measured: 4 at 50 MPa, 10 at 100 MPa): a
+// crack pore's pressure pushes its three discs apart, so the intact face bonds beside the
+// notch are stretched by the pressure itself, which the total criterion sets against their
+// in-situ compression and `induced` does not. On the 24 m block of kgd_viscous_confined.yaml
+// the onset lies between 30 and 40 MPa (2.5-3.3 E eps_c), so that stretch is about p / (3 E).
+// This is the cloud of breaks of the confined viscous KGD and of the chapter 3 scenes with
+// `induced` (docs/verification.md); the second half pins it, so that the warning fracsim
+// logs for `induced` with fluid stays true.
+namespace {
+RunResult filled_notch(double fluid_pressure_mpa, const std::string& failure_strain) {
+  const std::string text =
+      "seed: 3\n"
+      "domain: {width: 12 m, height: 12 m, thickness: 1 m, boundary: walls}\n"
+      "particles: {r_min: 0.08 m, r_max: 0.12 m}\n"
+      "rock: {youngs_modulus: 40 GPa, poisson_ratio: 0.2, permeability: 1 nD, porosity: 0.1,\n"
+      "       critical_strain: {mean: 3.0e-4, sd: 0}, critical_rotation: {mean: 0.005 rad, sd: 0 "
+      "rad}}\n"
+      "mechanics: {calibrate_poisson: false, failure_strain: " +
+      failure_strain +
+      "}\n"
+      "stress: {s_hmin: 100 MPa, s_hmax: 100 MPa}\n"
+      "fluid: {viscosity: 0.1 cP, compressibility: 4.5e-10 1/Pa}\n"
+      "flow: {residual_aperture: 10 um}\n"
+      "cracks:\n"
+      "  - {center: [6 m, 6 m], length: 0.8 m, angle: 0 deg, pressure: 0 MPa, fluid_pressure: " +
+      std::to_string(fluid_pressure_mpa) +
+      " MPa}\n"
+      "injection:\n"
+      "  - {at: [6 m, 6 m], rate: 1.0e-9 m^3/s}\n"
+      "time: {end: 0.01 s, step: 1 ms, max_step: 5 ms}\n"
+      "output: {snapshot_every: 0}\n";
+  Scene sc = parse_scene(text, "filled notch");
+  RunOptions o;
+  o.cache_dir = "-";
+  o.quiet = true;
+  return simulate(sc, o);
+}
+}  // namespace
+
+TEST(Confinement, FilledNotchAtOrBelowItsClosureBreaksNoBond) {
+  for (double fp : {50.0, 100.0}) {
+    const RunResult r = filled_notch(fp, "total");
+    EXPECT_EQ(r.events.size(), 0u) << "total, filled at " << fp << " MPa";
+    EXPECT_LE(r.max_mass_balance_error, 1e-8);
+    EXPECT_NEAR(r.end_time, 0.01, 1e-12);
+  }
+  const RunResult induced = filled_notch(50.0, "induced");
+  EXPECT_GE(induced.events.size(), 1u) << "induced no longer breaks the filled notch's faces: "
+                                          "revise the warning and docs/verification.md";
+}
