@@ -18,17 +18,19 @@ using namespace fracsim;
 namespace {
 constexpr double kMaxPressure = 30e6;
 constexpr int kSteps = 300;
+// The rock of both scenes (the permeability and porosity matter only to the second).
+const std::string kRock =
+    "rock: {youngs_modulus: 40 GPa, poisson_ratio: 0.2, permeability: 1 nD, porosity: 0.1,\n"
+    "       critical_strain: {mean: 3.0e-4, sd: 0}, critical_rotation: {mean: 0.005 rad, sd: 0 "
+    "rad}}\n";
 
 // Crack pressure at the first break (Pa).
 double initiation_pressure(double s, const std::string& failure_strain) {
   const std::string text =
       "seed: 3\n"
       "domain: {width: 10 m, height: 10 m}\n"
-      "particles: {r_min: 0.08 m, r_max: 0.12 m}\n"
-      "rock: {youngs_modulus: 40 GPa, poisson_ratio: 0.2,\n"
-      "       critical_strain: {mean: 3.0e-4, sd: 0}, critical_rotation: {mean: 0.005 rad, sd: 0 "
-      "rad}}\n"
-      "mechanics: {calibrate_poisson: false, max_breaks_per_step: 1, failure_strain: " +
+      "particles: {r_min: 0.08 m, r_max: 0.12 m}\n" +
+      kRock + "mechanics: {calibrate_poisson: false, max_breaks_per_step: 1, failure_strain: " +
       failure_strain + "}\n" + "stress: {s_hmin: " + std::to_string(s / 1e6) +
       " MPa, s_hmax: " + std::to_string(s / 1e6) +
       " MPa}\n"
@@ -84,12 +86,8 @@ RunResult filled_notch(double fluid_pressure_mpa, const std::string& failure_str
   const std::string text =
       "seed: 3\n"
       "domain: {width: 12 m, height: 12 m, thickness: 1 m, boundary: walls}\n"
-      "particles: {r_min: 0.08 m, r_max: 0.12 m}\n"
-      "rock: {youngs_modulus: 40 GPa, poisson_ratio: 0.2, permeability: 1 nD, porosity: 0.1,\n"
-      "       critical_strain: {mean: 3.0e-4, sd: 0}, critical_rotation: {mean: 0.005 rad, sd: 0 "
-      "rad}}\n"
-      "mechanics: {calibrate_poisson: false, failure_strain: " +
-      failure_strain +
+      "particles: {r_min: 0.08 m, r_max: 0.12 m}\n" +
+      kRock + "mechanics: {calibrate_poisson: false, failure_strain: " + failure_strain +
       "}\n"
       "stress: {s_hmin: 100 MPa, s_hmax: 100 MPa}\n"
       "fluid: {viscosity: 0.1 cP, compressibility: 4.5e-10 1/Pa}\n"
