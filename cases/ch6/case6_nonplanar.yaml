@@ -16,7 +16,10 @@ matrix:
   # stands in for the lateral, since the mapper's producer completes one column only.
   layers:
     - {y_min: 100 ft, y_max: 105 ft, permeability: 1 D, porosity: 0.05}
-mapping: {model: zigzag}
+# mapping.max_permeability: at fracsim's full resolution (RADIUS_SCALE=1) the zigzag cells
+# reach 8e7 mD beside 0.4 mD ones and OPM Flow gives up at day 29 of 1 460; capped at 1e6 mD
+# it runs in 10 s, and at 10 303 discs the cap moves FOPT by 0.004% (README.md).
+mapping: {model: zigzag, max_permeability: 1e6 mD}
 output: {openfoam: false, eclipse: true, case_name: CASE6_NONPLANAR}
 black_oil: {top: 9000 ft, initial_pressure: 5500 psi, bubble_point: 2800 psi, api: 42.1,
             temperature_degF: 245, rock_compressibility: 4e-6 1/psi,

@@ -284,6 +284,21 @@ MapResult map_zigzag(const std::vector<Segment>& segments, const GridSpec& g, co
       ++res.fracture_cells;
     }
   }
+  // The cap on the fracture cells' permeability (MapOptions::max_permeability). The checks
+  // below are of the mapping itself, before the cap.
+  for (long cell = 0; cell < grid.cells(); ++cell) {
+    if (!grid.fracture[cell]) continue;
+    double* k[3] = {&grid.kx[cell], &grid.ky[cell], &grid.kz[cell]};
+    bool capped = false;
+    for (double* kk : k) {
+      res.max_fracture_permeability = std::max(res.max_fracture_permeability, *kk);
+      if (o.max_permeability > 0 && *kk > o.max_permeability) {
+        *kk = o.max_permeability;
+        capped = true;
+      }
+    }
+    res.capped_cells += capped;
+  }
   // Conservation checks (mapping.hpp): pore volume, and end-to-end resistance per segment.
   double r_exact = 0, r_mapped = 0;
   for (std::size_t s = 0; s < segments.size(); ++s) {

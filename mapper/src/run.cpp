@@ -71,6 +71,12 @@ const common::Schema& map_schema() {
              "zigzag: staircase of the real segments; planar: the seed's model 2 equivalent.");
     s.boolean("mapping.path_correction", true,
               "Scale staircase cells by |cos| + |sin| (off only to show the error).");
+    s.quantity("mapping.max_permeability", kPermeability, "0 mD",
+               "Cap on kx, ky and kz of fracture cells (0: none). Chapter 6 at fracsim's full "
+               "resolution needs 1e6 mD: zigzag cells to 8e7 mD beside 0.4 mD stall OPM Flow at "
+               "day 29 of 1 460; capped, FOPT moves by 0.004% at 10 303 discs "
+               "(docs/mapper.md).")
+        .min = 0;
     s.section("output", "What to write besides grid.h5, grid.xdmf and summary.json.");
     s.boolean("output.openfoam", false, "DIR/openfoam: a case for the project's solver.");
     s.boolean("output.eclipse", false, "DIR/eclipse/CASE.DATA for OPM Flow.");
@@ -123,6 +129,7 @@ MapJob load_map(const std::string& path) {
   j.options.fracture_porosity = c.number("fractures.porosity");
   j.options.height = c.quantity("fractures.height");
   j.options.path_correction = c.boolean("mapping.path_correction");
+  j.options.max_permeability = c.quantity("mapping.max_permeability");
   j.model = c.string("mapping.model");
   j.grid.nx = static_cast<int>(c.integer("grid.nx"));
   j.grid.ny = static_cast<int>(c.integer("grid.ny"));
@@ -213,6 +220,11 @@ nlohmann::json run_to_folder(const MapJob& job, const std::string& out_dir) {
       "pore volume error {:.3g}",
       job.model, segments.size(), m.fracture_cells, m.grid.cells(), m.transmissibility_error,
       m.pore_volume_error);
+  if (m.capped_cells > 0)
+    spdlog::info(
+        "{} fracture cells capped at mapping.max_permeability = {:.4g} mD (largest {:.4g} mD)",
+        m.capped_cells, job.options.max_permeability / 9.869233e-16,
+        m.max_fracture_permeability / 9.869233e-16);
 
   common::OutputDir out(out_dir);
   flow::write_grid_h5(m.grid, out.path("grid.h5"));
@@ -235,6 +247,9 @@ nlohmann::json run_to_folder(const MapJob& job, const std::string& out_dir) {
   j["fracture_pore_volume_error"] = m.pore_volume_error;
   j["well_radius_m"] = well.radius;
   j["path_correction"] = job.options.path_correction;
+  j["max_permeability_m2"] = job.options.max_permeability;          // 0: no cap
+  j["fracture_permeability_max_m2"] = m.max_fracture_permeability;  // before the cap
+  j["capped_cells"] = m.capped_cells;
   j["outputs"] = nlohmann::json::array({"grid.h5", "grid.xdmf", "summary.json"});
   if (job.eclipse) {
     std::filesystem::create_directories(out.path("eclipse"));

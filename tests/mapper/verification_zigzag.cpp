@@ -135,6 +135,37 @@ TEST(Zigzag, AlignedFractureKeepsConductivityExactly) {
   EXPECT_LT(r.transmissibility_error, fracpipe::tol::kRoundOff);
 }
 
+// mapping.max_permeability: the fracture cells' kx, ky, kz are cut to the cap, the matrix
+// is not, and the count and the largest permeability before the cap are reported.
+TEST(Zigzag, PermeabilityCapCutsOnlyFractureCells) {
+  const auto g = spec(120);
+  mapper::Matrix m;
+  m.permeability = 1e-19;
+  mapper::Segment s{10.5, 50.5, 100.5, 50.5, 2e-3, 0, 0};
+  s.conductivity = mapper::parallel_plate_conductivity(s.aperture);
+  const auto free = mapper::map_zigzag({s}, g, m, {});
+  mapper::MapOptions o;
+  o.max_permeability = 1e-10;  // ~1e5 mD, below the cells' b^3 / (12 dy) = 6.7e-10 m^2
+  const auto capped = mapper::map_zigzag({s}, g, m, o);
+  EXPECT_EQ(free.capped_cells, 0);
+  EXPECT_EQ(capped.capped_cells, 91);
+  EXPECT_NEAR(capped.max_fracture_permeability, free.max_fracture_permeability,
+              1e-12 * free.max_fracture_permeability);
+  EXPECT_GT(free.max_fracture_permeability, 1e-10);
+  for (long c = 0; c < free.grid.cells(); ++c) {
+    if (free.grid.fracture[c]) {
+      EXPECT_DOUBLE_EQ(capped.grid.kx[c], std::min(free.grid.kx[c], 1e-10));
+      EXPECT_DOUBLE_EQ(capped.grid.ky[c], std::min(free.grid.ky[c], 1e-10));
+      EXPECT_DOUBLE_EQ(capped.grid.kz[c], std::min(free.grid.kz[c], 1e-10));
+    } else {
+      EXPECT_EQ(capped.grid.kx[c], free.grid.kx[c]);
+    }
+    EXPECT_EQ(capped.grid.porosity[c], free.grid.porosity[c]);
+  }
+  // The mapping's own checks are of the uncapped conductances.
+  EXPECT_EQ(capped.transmissibility_error, free.transmissibility_error);
+}
+
 TEST(Zigzag, InclinedFracturesKeepTransmissibility) {
   for (double deg : {10.0, 30.0, 45.0}) {
     const Measured e = inclined(deg);

@@ -84,6 +84,11 @@ struct MapOptions {
   // volume are scaled so the given height is honoured exactly.
   double height = 0;
   bool path_correction = true;  // the |cos| + |sin| factor (off only to show its effect)
+  // Largest permeability of a fracture cell (m^2; 0: none), applied to kx, ky and kz after
+  // the mapping (mapping.max_permeability). A reservoir engineer's usual cap: a fracture
+  // above it is still infinitely conductive against the matrix, and the contrast that stalls
+  // a black-oil solver goes (docs/mapper.md).
+  double max_permeability = 0;
 };
 
 // One cell crossed by a segment and the length of the segment inside it.
@@ -105,6 +110,8 @@ void check_inside(const std::vector<Segment>& segments, const GridSpec& g,
 struct MapResult {
   flow::Grid grid;
   long fracture_cells = 0;  // cells of one layer x fracture layers
+  long capped_cells = 0;    // fracture cells with a direction cut to MapOptions::max_permeability
+  double max_fracture_permeability = 0;  // largest kx, ky or kz of a fracture cell before the cap
   // Relative error of the summed end-to-end resistance of all segments through the cells
   // they were mapped to (path model of mapping.hpp) against sum L / (C h).
   double transmissibility_error = 0;
