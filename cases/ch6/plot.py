@@ -32,7 +32,7 @@ def source():
     if not os.path.exists(DEM):
         return "fractures: no out/dem/dem.md"
     head = open(DEM).readline()
-    m = re.search(r"--radius-scale (\S+?),", head)
+    m = re.search(r"--radius-scale ([^\s,]+)", head)
     return f"fracsim fractures, radii x {m.group(1) if m else '?'}"
 
 
