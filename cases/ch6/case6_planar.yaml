@@ -18,7 +18,7 @@ matrix:
     - {y_min: 100 ft, y_max: 105 ft, permeability: 1 D, porosity: 0.05}
 # mapping.max_permeability: at fracsim's full resolution (RADIUS_SCALE=1) the zigzag cells
 # reach 8e7 mD beside 0.4 mD ones and OPM Flow gives up at day 29 of 1 460; capped at 1e6 mD
-# it runs in 10 s, and at 10 303 discs the cap moves FOPT by 0.004% (README.md).
+# it runs in 10 s; at 10 303 discs the cap moves the recoveries by -0.02..+0.04 points (README.md).
 mapping: {model: planar, max_permeability: 1e6 mD}
 output: {openfoam: false, eclipse: true, case_name: CASE6_PLANAR}
 black_oil: {top: 9000 ft, initial_pressure: 5500 psi, bubble_point: 2800 psi, api: 42.1,

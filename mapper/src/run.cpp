@@ -74,8 +74,8 @@ const common::Schema& map_schema() {
     s.quantity("mapping.max_permeability", kPermeability, "0 mD",
                "Cap on kx, ky and kz of fracture cells (0: none). Chapter 6 at fracsim's full "
                "resolution needs 1e6 mD: zigzag cells to 8e7 mD beside 0.4 mD stall OPM Flow at "
-               "day 29 of 1 460; capped, FOPT moves by 0.004% at 10 303 discs "
-               "(docs/mapper.md).")
+               "day 29 of 1 460; capped, the recoveries at 10 303 discs move by at most 0.04 "
+               "points (docs/mapper.md).")
         .min = 0;
     s.section("output", "What to write besides grid.h5, grid.xdmf and summary.json.");
     s.boolean("output.openfoam", false, "DIR/openfoam: a case for the project's solver.");
