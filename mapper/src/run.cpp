@@ -189,6 +189,8 @@ MapJob load_map(const std::string& path) {
   return j;
 }
 
+constexpr double kMilliDarcyM2 = 9.869233e-16;  // 1 mD in m^2, for messages (as deck.cpp)
+
 nlohmann::json run_to_folder(const MapJob& job, const std::string& out_dir) {
   // Everything that can be wrong with the input is found before DIR is touched.
   const FractureSet set = read_fractures(job.fracture_file, job.min_aperture, job.file, 0);
@@ -223,8 +225,8 @@ nlohmann::json run_to_folder(const MapJob& job, const std::string& out_dir) {
   if (m.capped_cells > 0)
     spdlog::info(
         "{} fracture cells capped at mapping.max_permeability = {:.4g} mD (largest {:.4g} mD)",
-        m.capped_cells, job.options.max_permeability / 9.869233e-16,
-        m.max_fracture_permeability / 9.869233e-16);
+        m.capped_cells, job.options.max_permeability / kMilliDarcyM2,
+        m.max_fracture_permeability / kMilliDarcyM2);
 
   common::OutputDir out(out_dir);
   flow::write_grid_h5(m.grid, out.path("grid.h5"));
