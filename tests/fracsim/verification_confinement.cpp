@@ -24,6 +24,15 @@ const std::string kRock =
     "       critical_strain: {mean: 3.0e-4, sd: 0}, critical_rotation: {mean: 0.005 rad, sd: 0 "
     "rad}}\n";
 
+// The scene quietly, without the packing cache.
+RunResult run_quiet(const std::string& text, const std::string& name) {
+  Scene sc = parse_scene(text, name);
+  RunOptions o;
+  o.cache_dir = "-";
+  o.quiet = true;
+  return simulate(sc, o);
+}
+
 // Crack pressure at the first break (Pa).
 double initiation_pressure(double s, const std::string& failure_strain) {
   const std::string text =
@@ -39,11 +48,7 @@ double initiation_pressure(double s, const std::string& failure_strain) {
       std::to_string(kMaxPressure / 1e6) + " MPa}\n" + "load: {steps: " + std::to_string(kSteps) +
       "}\n"
       "output: {snapshot_every: 0}\n";
-  Scene sc = parse_scene(text, "confinement");
-  RunOptions o;
-  o.cache_dir = "-";
-  o.quiet = true;
-  const RunResult r = simulate(sc, o);
+  const RunResult r = run_quiet(text, "confinement");
   EXPECT_FALSE(r.events.empty()) << "no break up to " << kMaxPressure / 1e6 << " MPa";
   if (r.events.empty()) return kMaxPressure;
   return r.events.front().time * kMaxPressure;  // time = load fraction in a dry run
@@ -100,11 +105,7 @@ RunResult filled_notch(double fluid_pressure_mpa, const std::string& failure_str
       "  - {at: [6 m, 6 m], rate: 1.0e-9 m^3/s}\n"
       "time: {end: 0.01 s, step: 1 ms, max_step: 5 ms}\n"
       "output: {snapshot_every: 0}\n";
-  Scene sc = parse_scene(text, "filled notch");
-  RunOptions o;
-  o.cache_dir = "-";
-  o.quiet = true;
-  return simulate(sc, o);
+  return run_quiet(text, "filled notch");
 }
 }  // namespace
 
