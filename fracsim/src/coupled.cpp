@@ -45,13 +45,19 @@ static double pair_opening(const Model& m, int i, int j, const Eigen::VectorXd& 
 // that would join a dry crack to a wet one) held the crack at 2.1 m with p +160%.
 std::vector<char> update_apertures(const Model& m, const Eigen::VectorXd& u, FlowLattice& lat,
                                    const std::vector<int>& throat_bond,
-                                   const std::vector<int>& wet_pores,
-                                   std::vector<char>* keep_open) {
+                                   const std::vector<int>& wet_pores, std::vector<char>* keep_open,
+                                   const std::vector<char>* loose, double loose_aperture) {
   constexpr int kVoidLayers = 3;
   const int nt = lat.throats();
+  const bool any_loose = loose && loose_aperture > 0 &&
+                         static_cast<int>(loose->size()) == m.particles() &&
+                         std::any_of(loose->begin(), loose->end(), [](char c) { return c; });
+  auto at_loose = [&](int t) {
+    return any_loose && ((*loose)[lat.throat(t).i] || (*loose)[lat.throat(t).j]);
+  };
   auto broken = [&](int t) {
     const int b = throat_bond[t];
-    return b >= 0 && m.state[b] != BondState::kIntact;
+    return (b >= 0 && m.state[b] != BondState::kIntact) || at_loose(t);
   };
   std::vector<char> pore_cracked(lat.pores(), 0), void_open(nt, 0);
   const bool keep = keep_open && static_cast<int>(keep_open->size()) == nt;
@@ -129,6 +135,7 @@ std::vector<char> update_apertures(const Model& m, const Eigen::VectorXd& u, Flo
     const Throat& th = lat.throat(t);
     if (!in_crack[t]) {
       if (lat.is_open(t)) lat.close(t);
+      lat.set_free_aperture(t, 0);
       continue;
     }
     // The aperture is the pair's relative displacement normal to the local crack, and the
@@ -166,6 +173,7 @@ std::vector<char> update_apertures(const Model& m, const Eigen::VectorXd& u, Flo
     const double open = std::max(0.0, nx * jx + ny * jy);
     if (!lat.is_open(t) || lat.aperture(t) != open) lat.set_aperture(t, open);
     lat.set_fracture_direction(t, tx, ty);
+    lat.set_free_aperture(t, at_loose(t) ? loose_aperture : 0.0);
   }
   return wet;
 }
@@ -631,7 +639,18 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
     if (!wr.w->cemented)
       wet_pores.insert(wet_pores.end(), wr.wall_pores.begin(), wr.wall_pores.end());
   }
-  std::vector<char> wet = update_apertures(m, u, *lat, throat_bond, wet_pores);
+  // The flow lattice's apertures from displacements uu (update_apertures), with the grains
+  // broken loose conducting (flow.loose_grain_aperture).
+  bool loose_grain_flow = false;  // it acted: a grain was loose when apertures were set
+  auto apertures = [&](const Eigen::VectorXd& uu, std::vector<char>* keep = nullptr) {
+    if (!(scene.flow_loose_grain_aperture > 0))
+      return update_apertures(m, uu, *lat, throat_bond, wet_pores, keep);
+    const std::vector<char>& loose = loose_particles();
+    loose_grain_flow = loose_grain_flow || r.loose_particles > 0;
+    return update_apertures(m, uu, *lat, throat_bond, wet_pores, keep, &loose,
+                            scene.flow_loose_grain_aperture);
+  };
+  std::vector<char> wet = apertures(u);
   {
     // Pores start at 0, those of a crack filled before pumping at its fluid pressure.
     std::vector<double> p0(lat->pores(), 0.0);
@@ -700,7 +719,7 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
           "residual {:.3g})",
           st.residual));
     m.f_ext = f_mech;
-    update_apertures(m, u, *lat, throat_bond, wet_pores);
+    apertures(u);
     fs.set_pressure(fs.pressure(), fs.cavity());  // that state's fracture volumes: the reference
   }
   double t = 0, dt = std::min(scene.time_step, scene.end_time);
@@ -774,12 +793,12 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
     auto flow_pass = [&](std::vector<char>* keep) {
       auto sc = timer.scope("flow");
       std::swap(m.state, state_start);
-      update_apertures(m, u_start, *lat, throat_bond, wet_pores);
+      apertures(u_start);
       fs.set_pressure(p_start, cavity_start);
       for (WellRt& wr : wells)
         for (ClusterRt& c : wr.clusters) c.vfrac_ref = cluster_fracture_volume(c);
       std::swap(m.state, state_start);
-      const std::vector<char> wet_now = update_apertures(m, u, *lat, throat_bond, wet_pores, keep);
+      const std::vector<char> wet_now = apertures(u, keep);
       wet_throats = std::count(wet_now.begin(), wet_now.end(), 1);
       ss = fs.step(dt);
       r.flow_factorizations += ss.refactored;
@@ -826,7 +845,7 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
           // iteration's size answers linearly (measured on kgd_small.yaml's first step: such
           // jumps made up 99% of the difference at a 1 kPa rise, and a compliance 75x the
           // crack's stalled the round).
-          const std::vector<char> wet0 = update_apertures(m, u, *lat, throat_bond, wet_pores, keep);
+          const std::vector<char> wet0 = apertures(u, keep);
           const double h = lat->params().thickness, res = lat->params().residual_aperture;
           auto throat_volume = [&](int th) {
             return lat->is_open(th) ? (lat->aperture(th) + res) * lat->fracture_length(th) * h
@@ -855,7 +874,7 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
             s1_converged = solver.solve(m, u1).converged;
           }
           if (s1_converged) {
-            update_apertures(m, u1, *lat, throat_bond, wet_pores, keep);
+            apertures(u1, keep);
             compliance.assign(lat->pores(), 0.0);
             for (int th = 0; th < lat->throats(); ++th) {
               const double v1 = throat_volume(th);
@@ -893,14 +912,14 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
         }
         change = den > 0 ? std::sqrt(num / den) : std::sqrt(num);
         if (spdlog::should_log(spdlog::level::debug)) {
-          double pmax = -std::numeric_limits<double>::infinity();
-          for (double v : p_new) pmax = std::max(pmax, v);
+          const auto top = std::max_element(p_new.begin(), p_new.end());
+          const Pore& at = lat->pore(static_cast<int>(top - p_new.begin()));
           spdlog::debug(
               "t = {:.6g} s (dt {:.3g} s), round {}, iteration {}: pressure change {:.3g}, {} wet "
-              "throats, fracture volume {:.6g} m3, highest pore pressure {:.4g} MPa, {} "
-              "quasi-Newton columns",
-              t + dt, dt, round, it, change, wet_throats, lat->total_fracture_volume(), pmax / 1e6,
-              accel.columns());
+              "throats, fracture volume {:.6g} m3, highest pore pressure {:.4g} MPa (pore at "
+              "({:.4g}, {:.4g}) m), {} quasi-Newton columns",
+              t + dt, dt, round, it, change, wet_throats, lat->total_fracture_volume(), *top / 1e6,
+              at.cx, at.cy, accel.columns());
         }
         if (change < best_change) {  // (p_mech, u) are an equilibrium pair here
           best_change = change;
@@ -955,6 +974,13 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
         if (best_change < change) {
           p_mech = p_best;
           u = u_best;
+          // And the load that iterate balanced: the breaking below starts with an
+          // equilibrium solve under m.f_ext, which still held the last iterate's fluid
+          // forces, so the accepted displacements balanced another pressure than the one
+          // carried into the next step (p_mech_carry), whose first solve then moved the rock
+          // (measured: two_laterals_offset_100ft at 2 576 discs, the step after t = 52.98 s
+          // squeezed a pore to 1.6e4 MPa and threw a disc 49 m at every cut down to 5e-7 s).
+          apply_fluid_forces(p_mech);
         }
         const auto best = std::min_element(history.begin(), history.end());
         spdlog::warn(
@@ -1080,7 +1106,7 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
       loose_tethered = loose_tethered_start;
       r.events.resize(events_start);
       u = u_start;
-      update_apertures(m, u_start, *lat, throat_bond, wet_pores);
+      apertures(u_start);
       fs.set_pressure(p_start, cavity_start);
       m.f_ext = f_mech;
       if (const int sig = stop_requested()) {
@@ -1106,7 +1132,7 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
     else
       p_mech_carry.clear();
     const double vf_solved = lat->total_fracture_volume();
-    wet = update_apertures(m, u, *lat, throat_bond, wet_pores);
+    wet = apertures(u);
     // The balance of the accepted state: the fracture volume its displacements hold, which
     // the closing solve balanced (a difference here is fluid made or lost between steps).
     MassBalance state_balance = ss.balance;
@@ -1214,6 +1240,7 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
     r.cumulative_mass_balance_error = total.relative_error();
   }
   if (r.cavitated_pores_max > 0) r.effects.push_back("cavitation");  // it acted
+  if (loose_grain_flow) r.effects.push_back("loose_grain_flow");     // it acted
   r.pore_x.resize(lat->pores());
   r.pore_y.resize(lat->pores());
   for (int k = 0; k < lat->pores(); ++k) {

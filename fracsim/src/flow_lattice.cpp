@@ -27,6 +27,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <set>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -70,9 +71,46 @@ FlowLattice::FlowLattice(const Packing& packing, const FlowParams& params)
   if (dt.dimension() < 2)
     throw std::invalid_argument("flow lattice: particle centres are collinear");
 
+  // Slivers of the convex hull are no pores: where the discs along a wall have nearly
+  // collinear centres (discs of the same radius touching it), the triangulation closes the
+  // hull with flat triangles whose outer edge joins discs tens of metres apart (measured: a
+  // triangle of area 0.003 m^2 with edges of 12, 41 and 53 m along the bottom wall of a
+  // 2 576-disc chapter 3 scene). Its fluid force acts on those lengths, and its tiny volume
+  // turns any squeeze into 1e5 MPa: it threw a disc 140 m. A face on the boundary (next to
+  // the infinite face or to a face already peeled) whose outer edge is longer than twice the
+  // sum of its two discs' radii spans the open space between the packing and the wall, not a
+  // void among discs; such faces are peeled until none is left, and their inner edges
+  // become the hull.
+  std::set<Delaunay::Face_handle> peeled;
+  auto outside = [&](Delaunay::Face_handle f) { return dt.is_infinite(f) || peeled.count(f); };
+  auto sliver = [&](Delaunay::Face_handle f) {
+    for (int c = 0; c < 3; ++c) {
+      if (!outside(f->neighbor(c))) continue;
+      const int i = f->vertex(f->cw(c))->info(), j = f->vertex(f->ccw(c))->info();
+      const double len = std::hypot(packing.x[j] - packing.x[i], packing.y[j] - packing.y[i]);
+      if (len > 2 * (packing.r[i] + packing.r[j])) return true;
+    }
+    return false;
+  };
+  {
+    std::vector<Delaunay::Face_handle> check;
+    for (auto f = dt.finite_faces_begin(); f != dt.finite_faces_end(); ++f) check.push_back(f);
+    while (!check.empty()) {
+      const Delaunay::Face_handle f = check.back();
+      check.pop_back();
+      if (outside(f) || !sliver(f)) continue;
+      peeled.insert(f);
+      for (int c = 0; c < 3; ++c)
+        if (!outside(f->neighbor(c))) check.push_back(f->neighbor(c));
+    }
+    if (peeled.size() == static_cast<std::size_t>(dt.number_of_faces()))
+      throw std::invalid_argument("flow lattice: the particles are too far apart to form pores");
+  }
+
   // Pores in canonical order (sorted particle triples).
   std::vector<std::pair<std::array<int, 3>, Delaunay::Face_handle>> faces;
   for (auto f = dt.finite_faces_begin(); f != dt.finite_faces_end(); ++f) {
+    if (peeled.count(f)) continue;
     std::array<int, 3> s{f->vertex(0)->info(), f->vertex(1)->info(), f->vertex(2)->info()};
     std::sort(s.begin(), s.end());
     faces.emplace_back(s, f);
@@ -115,10 +153,11 @@ FlowLattice::FlowLattice(const Packing& packing, const FlowParams& params)
     const double ex = packing.x[j] - packing.x[i], ey = packing.y[j] - packing.y[i];
     const double len = std::hypot(ex, ey);
     double nx = ey / len, ny = -ex / len;
-    const bool hull_edge = dt.is_infinite(f) || dt.is_infinite(g);
+    if (outside(f) && outside(g)) continue;  // between peeled slivers and the outside
+    const bool hull_edge = outside(f) || outside(g);
     if (hull_edge) {
       HullEdge h;
-      h.pore = id_of(dt.is_infinite(f) ? g : f);
+      h.pore = id_of(outside(f) ? g : f);
       h.i = i;
       h.j = j;
       h.bond = bond_index(i, j);
@@ -163,6 +202,7 @@ FlowLattice::FlowLattice(const Packing& packing, const FlowParams& params)
   }
   perm_.assign(throats_.size(), params.permeability);
   aperture_.assign(throats_.size(), 0.0);
+  free_ap_.assign(throats_.size(), 0.0);
   open_.assign(throats_.size(), 0);
   frac_len_.resize(throats_.size());
   for (int t = 0; t < throats(); ++t) frac_len_[t] = throats_[t].distance;
@@ -235,6 +275,13 @@ void FlowLattice::set_aperture(int t, double b) {
   touch(t);
 }
 
+void FlowLattice::set_free_aperture(int t, double b) {
+  b = std::max(0.0, b);
+  if (free_ap_[t] == b) return;
+  free_ap_[t] = b;
+  if (open_[t]) touch(t);
+}
+
 void FlowLattice::close(int t) {
   aperture_[t] = 0;
   open_[t] = 0;
@@ -264,7 +311,7 @@ double FlowLattice::conductance(int t) const {
   const double mu = params_.viscosity, h = params_.thickness;
   double g = perm_[t] * th.length * th.cos_normal * h / (mu * th.distance);
   if (open_[t]) {
-    const double b = aperture_[t] + params_.residual_aperture;
+    const double b = std::max(aperture_[t] + params_.residual_aperture, free_ap_[t]);
     g += b * b * b * h / (12 * mu * frac_len_[t]);
   }
   return g;

@@ -229,6 +229,14 @@ const common::Schema& scene_schema() {
               "cracks through voids that broken bonds do not join to their perforation, so "
               "per-cluster fracture measures can miss them (docs/benchmarks.md). false: each "
               "iteration opens exactly the voids whose pair separates.");
+    s.quantity("flow.loose_grain_aperture", kLength, "10 mm",
+               "Least hydraulic aperture of the throats around a particle broken loose (no "
+               "intact path to held rock, so it takes no fluid force): they belong to the "
+               "crack and conduct at least as a fracture this wide, so the fluid flows past "
+               "the grains it carries instead of being sealed in among them (only the "
+               "conductance: their volume is still the pairs' opening). 0: those throats "
+               "are like any other.")
+        .min = 0;
     s.section("flow.coupling", "Flow-mechanics iterations within a time step.");
     auto& ci = s.integer("flow.coupling.max_iterations", 30, "Iteration limit per step.");
     ci.min = 1;
@@ -574,6 +582,7 @@ Scene from_config(const common::Config& c) {
                           "viscosities; expected one fluid at a time");
   s.flow_stale_factor = c.number("flow.stale_factor");
   s.flow_voids_stay_open = c.boolean("flow.voids_stay_open");
+  s.flow_loose_grain_aperture = c.quantity("flow.loose_grain_aperture");
   s.coupling_max_iterations = static_cast<int>(c.integer("flow.coupling.max_iterations"));
   s.coupling_tolerance = c.number("flow.coupling.tolerance");
   s.coupling_relaxation = c.number("flow.coupling.relaxation");

@@ -416,11 +416,16 @@ TEST(FlowVerification, OnlyCracksJoinedToFluidOpenTheirVoids) {
   const int wet_open = count_open(wet_voids);
   std::printf("dry crack: %d open throats, %d of them voids; wet: %d open, %d voids\n", dry_open,
               dry_voids, wet_open, wet_voids);
+  // The crack runs wall to wall: a cut bond at a wall can be an edge of the lattice's hull
+  // (the slivers there are peeled), with no throat; every other one is a throat.
+  int cut_throats = 0;
+  for (const CrackCut& cut : cuts) cut_throats += L.throat_of_bond(cut.bond) >= 0;
+  EXPECT_GE(cut_throats + 2, static_cast<int>(cuts.size()));
   EXPECT_EQ(dry_voids, 0);
-  EXPECT_EQ(dry_open, static_cast<int>(cuts.size()));
+  EXPECT_EQ(dry_open, cut_throats);
   EXPECT_GT(wet_voids, 0);  // the straight crack crosses voids (test e2: 1e-7 of the flow
                             // without them)
-  EXPECT_EQ(wet_open - wet_voids, static_cast<int>(cuts.size()));
+  EXPECT_EQ(wet_open - wet_voids, cut_throats);
 }
 
 // (e4) Voids kept open within a time step (flow.voids_stay_open). The wet crack of (e3)
@@ -519,7 +524,8 @@ TEST(FlowVerification, FractureOfASourceFollowsItsWetVoids) {
 }
 
 // (f) Contrast 1e12 and more: nanodarcy matrix (1e-21 m^2) with an open fracture of
-// aperture 1 mm (k_f = b^2/12 = 8e-8 m^2), injection into the fracture while it grows
+// aperture 2 mm (k_f = b^2/12 = 3.3e-7 m^2; at 1 mm the conductances were 1e12 apart only
+// through the flat triangles of the hull, peeled since), injection into the fracture while it grows
 // (throats open and apertures widen every step, so the fracture-volume sink and the
 // rank-1 updates are exercised), far boundary fixed. Every step stays finite and balanced.
 TEST(FlowVerification, MassBalanceWithExtremeContrast) {
@@ -545,7 +551,7 @@ TEST(FlowVerification, MassBalanceWithExtremeContrast) {
     // The fracture grows one throat each way per step from the middle, apertures grow.
     const int half = std::min(mid, n / 2 + 1);
     for (int m = mid - half; m <= mid + half && m < static_cast<int>(crack.size()); ++m)
-      L.set_aperture(crack[m], 1e-3 * (1 + 0.001 * n));
+      L.set_aperture(crack[m], 2e-3 * (1 + 0.001 * n));
     const StepStats st = s.step(1.0);
     worst = std::max(worst, st.balance.relative_error());
     updated += st.rank1_updates > 0;

@@ -101,6 +101,10 @@ class FlowLattice {
   bool is_open(int t) const { return open_[t] != 0; }
   double aperture(int t) const { return aperture_[t]; }  // mechanical part (m)
   double hydraulic_aperture(int t) const;                // aperture + residual (0 when closed)
+  // Least hydraulic aperture of open throat t for its conductance only (not its volume):
+  // a throat beside a grain broken loose, which the fluid flows past (0: none).
+  void set_free_aperture(int t, double b);
+  double free_aperture(int t) const { return free_ap_[t]; }
   // Length of the fracture segment a throat represents, the L of b^3 h / (12 mu L) and of
   // its volume b L h. Default: the centroid distance. set_fracture_direction uses the
   // projection |(c_b - c_a) . t| on the crack's unit tangent t (floored at 1e-3 x the
@@ -143,7 +147,7 @@ class FlowLattice {
   std::vector<HullEdge> hull_;
   std::vector<int> bond_throat_;
   std::vector<std::array<int, 3>> pore_throats_;  // -1 where the edge is on the hull
-  std::vector<double> perm_, poro_, aperture_, frac_len_;
+  std::vector<double> perm_, poro_, aperture_, frac_len_, free_ap_;
   std::vector<char> open_;
   std::uint64_t revision_ = 1;
 };

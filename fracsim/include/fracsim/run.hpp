@@ -145,10 +145,16 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& solver, Eigen::V
 // part of a crack joined to fluid (a broken throat or an open void of such a crack).
 // keep_open (one flag per throat, or null): voids flagged stay open (wet) even where their
 // pair has closed again, and every void open and wet on return is flagged.
+// loose (one flag per particle, or null) with loose_aperture > 0: the throats of a particle
+// broken loose are part of the crack whatever their pair does, and conduct at least as a
+// fracture of aperture loose_aperture (FlowLattice::set_free_aperture): the fluid flows past
+// the grains it carries.
 std::vector<char> update_apertures(const Model& m, const Eigen::VectorXd& u, FlowLattice& lat,
                                    const std::vector<int>& throat_bond,
                                    const std::vector<int>& wet_pores = {},
-                                   std::vector<char>* keep_open = nullptr);
+                                   std::vector<char>* keep_open = nullptr,
+                                   const std::vector<char>* loose = nullptr,
+                                   double loose_aperture = 0);
 // summary.json's "fractures": per source (point source or perforation cluster) the cracked
 // bonds nearest to it along the crack network (cracked bonds and r.wet_voids), their
 // length along the principal axis, reach, tip, largest aperture and deviation from S_Hmax.

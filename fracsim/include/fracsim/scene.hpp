@@ -47,8 +47,9 @@ struct Scene {
   double cavitation_pressure = 0;  // Pa, gauge
   double permeability = 0, porosity = 0.1, rock_compressibility = 0;
   double residual_aperture = 0;
-  double flow_stale_factor = 0;       // FlowSolverOptions::stale_tolerance
-  bool flow_voids_stay_open = false;  // voids opened in a step stay open until it ends
+  double flow_stale_factor = 0;          // FlowSolverOptions::stale_tolerance
+  bool flow_voids_stay_open = false;     // voids opened in a step stay open until it ends
+  double flow_loose_grain_aperture = 0;  // m; FlowLattice::set_free_aperture of loose grains
   struct Injection {
     double x = 0, y = 0, rate = 0;  // m, m, m^3/s over the thickness
   };
