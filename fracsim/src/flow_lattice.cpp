@@ -77,10 +77,15 @@ FlowLattice::FlowLattice(const Packing& packing, const FlowParams& params)
   // triangle of area 0.003 m^2 with edges of 12, 41 and 53 m along the bottom wall of a
   // 2 576-disc chapter 3 scene). Its fluid force acts on those lengths, and its tiny volume
   // turns any squeeze into 1e5 MPa: it threw a disc 140 m. A face on the boundary (next to
-  // the infinite face or to a face already peeled) whose outer edge is longer than twice the
-  // sum of its two discs' radii spans the open space between the packing and the wall, not a
-  // void among discs; such faces are peeled until none is left, and their inner edges
-  // become the hull.
+  // the infinite face or to a face already peeled) whose outer edge is longer than four
+  // times the sum of its two discs' radii (a gap of two diameters between them) spans the
+  // open space between the packing and the wall, not a void among discs; such faces are
+  // peeled until none is left, and their inner edges become the hull. The factor, measured
+  // on verification_flow's scenes (k_eff / k of the two linear-flow packings; the erfc
+  // error in the interior and in the top and bottom rows): no peeling 1.0078, 1.0069;
+  // 1.16%, 7.3%. Factor 2: 0.986, 0.984; 1.95%, 2.3% (it peels triangles of the wall's own
+  // discs). Factor 3: 0.995, 0.997; 1.60%, 2.5%. Factor 4: 1.0009, 1.0002; 1.08%, 1.7%.
+  // Factor 8: 1.0040, 1.0032; 1.05%, 5.1%.
   std::set<Delaunay::Face_handle> peeled;
   auto outside = [&](Delaunay::Face_handle f) { return dt.is_infinite(f) || peeled.count(f); };
   auto sliver = [&](Delaunay::Face_handle f) {
@@ -88,7 +93,7 @@ FlowLattice::FlowLattice(const Packing& packing, const FlowParams& params)
       if (!outside(f->neighbor(c))) continue;
       const int i = f->vertex(f->cw(c))->info(), j = f->vertex(f->ccw(c))->info();
       const double len = std::hypot(packing.x[j] - packing.x[i], packing.y[j] - packing.y[i]);
-      if (len > 2 * (packing.r[i] + packing.r[j])) return true;
+      if (len > 4 * (packing.r[i] + packing.r[j])) return true;
     }
     return false;
   };

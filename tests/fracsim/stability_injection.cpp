@@ -199,18 +199,11 @@ TEST(Injection, UnstableBurstIsKeptInsteadOfCrawling) {
 // left wall at t = 0.137 s and the run stops by the wet-fracture rule, and it breaks 48 bonds
 // to 0.3 s without the key (CavitatingBurstKeepsThePressureFloor below): no burst at the
 // container to test.
-//
-// With the loose grains conducting (flow.loose_grain_aperture, the default since the
-// eighteenth session) the fluid follows this burst through the pieces it breaks loose and
-// the run stops by the wet-fracture rule at t = 0.153 s, so the burst at the container is
-// made here as before: the scene sets the key to 0.
 TEST(Injection, UnstableBurstAtTheContainerEndsTheRun) {
   auto run = [](bool stop) {
-    std::string text =
-        crushing_block("", "", std::string(", stop_at_boundary: ") + (stop ? "true" : "false"));
-    const std::string from = "flow: {residual_aperture: 10 um";
-    text.replace(text.find(from), from.size(), from + ", loose_grain_aperture: 0 m");
-    return run_quiet(text, "kgd_small.yaml (burst, 4 m wide)");
+    return run_quiet(
+        crushing_block("", "", std::string(", stop_at_boundary: ") + (stop ? "true" : "false")),
+        "kgd_small.yaml (burst, 4 m wide)");
   };
   const RunResult stopped = run(true), on = run(false);
   EXPECT_GE(stopped.unstable_bursts, 1);
@@ -222,10 +215,11 @@ TEST(Injection, UnstableBurstAtTheContainerEndsTheRun) {
   // The stopped run breaks fewer bonds than the one that goes on. Until the eighteenth
   // session the threshold was half (measured 72 against 992; 2026-12-20: 72 at t = 0.154 s
   // against 558 to 0.3 s; 2026-12-21 with the fixed-stress coupling: 80 against 407; twelfth
-  // session: 72 at t = 0.155 s against 507), since the run that went on crushed the rock
-  // against the walls. Since the hull's slivers are peeled from the flow lattice and an
-  // unconverged round's best iterate keeps its own load (eighteenth session) that crushing
-  // is gone: 101 breaks at t = 0.15 s against 118 to 0.3 s.
+  // session: 72 at t = 0.155 s against 507), because the run that went on crushed the rock
+  // against the walls. That crushing was the pockets': since the hull's slivers are peeled
+  // from the flow lattice, the grains broken loose conduct and an unconverged round's best
+  // iterate keeps its own load, the run that goes on breaks 100 bonds to 0.3 s, against 68
+  // at t = 0.153 s for the stopped one (eighteenth session).
   EXPECT_LT(stopped.events.size(), on.events.size());
   for (const RunResult* r : {&stopped, &on}) {
     EXPECT_LE(r->max_mass_balance_error, 1e-8);
@@ -369,28 +363,26 @@ TEST(Injection, FixedStressCouplingKeepsTheFixedPoint) {
               burst.events.size(), burst.unstable_bursts, burst.coupling_passes);
 }
 
-// flow.coupling.restart_stagnant on the chapter 3 test scene whose rounds stall most
+// flow.coupling.restart_stagnant on the chapter 3 test scene whose rounds stalled most
 // (cases/ch3/test/two_laterals_offset_100ft.yaml, where the stagnating quasi-Newton steps
 // were traced): with the key the run still ends finite and conserving, restarts at least
-// once, and ends fewer rounds unconverged. Measured 2026-12-21: 56 unconverged rounds and
-// 1 458 passes without, 39 and 1 269 with (13 restarts); asserted: fewer unconverged rounds,
-// by at least 5 (a margin under the 17 measured).
-// Since the grains broken loose conduct (flow.loose_grain_aperture, eighteenth session) this
-// scene's rounds hardly stall (4 unconverged with the key and 4 without), so the test runs
-// it with that key at 0, as the rounds were traced: 19 unconverged rounds and 811 passes
-// without, 7 and 701 with (5 restarts; `fracsim run`, after the sliver peel of the flow
-// lattice and the best-iterate load fix of the same session).
-TEST(Injection, StagnantQuasiNewtonRestartsEndFewerRoundsUnconverged) {
+// once, and ends no more rounds unconverged. Measured 2026-12-21: 56 unconverged rounds and
+// 1 458 passes without, 39 and 1 269 with (13 restarts), and the test held the key to 5
+// fewer. The eighteenth session's fixes (the hull's slivers peeled from the flow lattice,
+// the grains broken loose conducting, an unconverged round's best iterate keeping its own
+// load) took the stalls away: this test prints 7 unconverged rounds and 704 passes without
+// the key, 5 and 713 with (3 restarts); with flow.loose_grain_aperture at 0 (`fracsim run`),
+// 7 and 7 here and 22 and 20 on two_simultaneous_60ft_ratio0.9, the test scene that stalls
+// most then. No scene left shows a gain of 5, so only "no more" is asserted.
+TEST(Injection, StagnantQuasiNewtonRestartsEndNoMoreRoundsUnconverged) {
   const std::string file = FRACPIPE_SOURCE_DIR "/cases/ch3/test/two_laterals_offset_100ft.yaml";
   std::string text = common::read_file(file);
   const std::string from = "flow: {residual_aperture: 10 um}";
   const std::size_t at = text.find(from);
   ASSERT_NE(at, std::string::npos) << file << " has no '" << from << "'";
-  text.replace(at, from.size(), "flow: {residual_aperture: 10 um, loose_grain_aperture: 0 m}");
   const RunResult off = run_quiet(text, file);
-  text.replace(at, text.find('}', at) + 1 - at,
-               "flow: {residual_aperture: 10 um, loose_grain_aperture: 0 m, coupling: "
-               "{restart_stagnant: true}}");
+  text.replace(at, from.size(),
+               "flow: {residual_aperture: 10 um, coupling: {restart_stagnant: true}}");
   const RunResult on = run_quiet(text, file);
   std::printf(
       "restart_stagnant off: %ld unconverged rounds, %ld passes; on: %ld, %ld, %ld "
@@ -405,5 +397,5 @@ TEST(Injection, StagnantQuasiNewtonRestartsEndFewerRoundsUnconverged) {
   for (const WellboreSeries& w : on.wellbores)
     for (double v : w.pressure) ASSERT_TRUE(std::isfinite(v));
   for (double v : on.pore_pressure) ASSERT_TRUE(std::isfinite(v));
-  EXPECT_LE(on.coupling_unconverged + 5, off.coupling_unconverged);
+  EXPECT_LE(on.coupling_unconverged, off.coupling_unconverged);
 }

@@ -524,8 +524,7 @@ TEST(FlowVerification, FractureOfASourceFollowsItsWetVoids) {
 }
 
 // (f) Contrast 1e12 and more: nanodarcy matrix (1e-21 m^2) with an open fracture of
-// aperture 2 mm (k_f = b^2/12 = 3.3e-7 m^2; at 1 mm the conductances were 1e12 apart only
-// through the flat triangles of the hull, peeled since), injection into the fracture while it grows
+// aperture 1 mm (k_f = b^2/12 = 8e-8 m^2), injection into the fracture while it grows
 // (throats open and apertures widen every step, so the fracture-volume sink and the
 // rank-1 updates are exercised), far boundary fixed. Every step stays finite and balanced.
 TEST(FlowVerification, MassBalanceWithExtremeContrast) {
@@ -551,7 +550,7 @@ TEST(FlowVerification, MassBalanceWithExtremeContrast) {
     // The fracture grows one throat each way per step from the middle, apertures grow.
     const int half = std::min(mid, n / 2 + 1);
     for (int m = mid - half; m <= mid + half && m < static_cast<int>(crack.size()); ++m)
-      L.set_aperture(crack[m], 2e-3 * (1 + 0.001 * n));
+      L.set_aperture(crack[m], 1e-3 * (1 + 0.001 * n));
     const StepStats st = s.step(1.0);
     worst = std::max(worst, st.balance.relative_error());
     updated += st.rank1_updates > 0;
