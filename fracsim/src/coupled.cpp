@@ -55,10 +55,11 @@ std::vector<char> update_apertures(const Model& m, const Eigen::VectorXd& u, Flo
   auto at_loose = [&](int t) {
     return any_loose && ((*loose)[lat.throat(t).i] || (*loose)[lat.throat(t).j]);
   };
-  auto broken = [&](int t) {
+  auto bond_broken = [&](int t) {
     const int b = throat_bond[t];
-    return (b >= 0 && m.state[b] != BondState::kIntact) || at_loose(t);
+    return b >= 0 && m.state[b] != BondState::kIntact;
   };
+  auto broken = [&](int t) { return bond_broken(t) || at_loose(t); };
   std::vector<char> pore_cracked(lat.pores(), 0), void_open(nt, 0);
   const bool keep = keep_open && static_cast<int>(keep_open->size()) == nt;
   for (int t = 0; t < nt; ++t)
@@ -122,7 +123,8 @@ std::vector<char> update_apertures(const Model& m, const Eigen::VectorXd& u, Flo
   for (int t = 0; t < nt; ++t)
     if (in_crack[t]) {
       contact(t, cxs[t], cys[t]);
-      crack_throats.push_back(t);
+      // The throats around a loose grain are in the crack for its flow, not for its line.
+      if (bond_broken(t) || void_open[t]) crack_throats.push_back(t);
     }
   std::unordered_map<std::uint64_t, std::vector<int>> grid;
   auto key = [](long long gx, long long gy) {  // unsigned: no shift of a negative value
@@ -585,6 +587,10 @@ void run_coupled(const Scene& scene, Model& m, MechanicsSolver& primary_solver, 
   // difference across a loose grain would send it metres away (measured: a 21 000-disc
   // six-cluster run reached a throat conductance of 4e38 and a singular flow matrix). A
   // loose grain is carried by the fluid and carries no load: it takes no fluid force.
+  // Nor does it seal the fluid in: its throats conduct at least as a fracture of
+  // flow.loose_grain_aperture (update_apertures). Before, the pores among loose grains
+  // were squeezed with nothing to push back (measured at 2 576 discs: 1.5-4 GPa among the
+  // loose discs of a damage zone; at 10 303 discs, packing 14, a 745 MPa wellbore).
   // It is held loosely where it broke loose instead: a tether of kLooseTether times the
   // mean bond stiffness. Contacts are frictionless, so a loose disc slides along them with
   // only the weak anchor against it (measured: a 41 213-disc six-cluster run threw a loose

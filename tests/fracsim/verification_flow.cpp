@@ -428,6 +428,62 @@ TEST(FlowVerification, OnlyCracksJoinedToFluidOpenTheirVoids) {
   EXPECT_EQ(wet_open - wet_voids, cut_throats);
 }
 
+// (e4) A grain broken loose does not seal the fluid in (flow.loose_grain_aperture): the
+// throats of a particle marked loose join the crack whatever its pairs do, and conduct at
+// least as a fracture of the given aperture, while their volume stays the pairs' opening (the
+// rule changes the conductance only, so it makes or loses no fluid). Here a disc next to
+// the rigidly opened crack, away from it by one row, is marked loose.
+TEST(FlowVerification, LooseGrainThroatsConductButAddNoVolume) {
+  BrokenStraightCrack b;
+  const Packing& p = b.p;
+  Model& m = b.m;
+  m.contacts_enabled = true;
+  const Eigen::VectorXd u = rigid_opening(p, b.c, 2e-4);
+  FlowParams fp;
+  fp.permeability = 1e-21;
+  fp.residual_aperture = 1e-5;
+  const std::vector<int> wet = {};
+  // The disc nearest (20, cy + 1.2) m: above the crack, its pairs not cut.
+  int g = 0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (std::hypot(p.x[i] - 20, p.y[i] - b.c.cy - 1.2) <
+        std::hypot(p.x[g] - 20, p.y[g] - b.c.cy - 1.2))
+      g = static_cast<int>(i);
+  std::vector<char> loose(p.size(), 0);
+  loose[g] = 1;
+  const double gap = 1e-2;
+  FlowLattice plain(p, fp), lo(p, fp), tiny(p, fp);
+  const std::vector<int> tb = throat_bonds(plain);
+  detail::update_apertures(m, u, plain, tb, wet);
+  detail::update_apertures(m, u, lo, tb, wet, nullptr, &loose, gap);
+  detail::update_apertures(m, u, tiny, tb, wet, nullptr, &loose, 1e-9);
+  int around = 0, opened = 0;
+  for (int t = 0; t < lo.throats(); ++t) {
+    const Throat& th = lo.throat(t);
+    if (th.i != g && th.j != g) {  // every other throat as without the rule
+      EXPECT_EQ(lo.is_open(t), plain.is_open(t)) << t;
+      EXPECT_DOUBLE_EQ(lo.conductance(t), plain.conductance(t)) << t;
+      continue;
+    }
+    ++around;
+    opened += !plain.is_open(t);
+    ASSERT_TRUE(lo.is_open(t)) << t;
+    EXPECT_GE(lo.conductance(t),
+              gap * gap * gap * fp.thickness / (12 * fp.viscosity * lo.fracture_length(t)))
+        << t;
+  }
+  // The volume: that of the opened throats' own openings (plus the residual aperture),
+  // whatever the aperture the rule gives their conductance.
+  EXPECT_DOUBLE_EQ(lo.total_fracture_volume(), tiny.total_fracture_volume());
+  EXPECT_GT(lo.total_fracture_volume(), plain.total_fracture_volume());
+  std::printf(
+      "loose disc %d: %d throats, %d opened by the rule; fracture volume %.6g m3 (without "
+      "the rule %.6g)\n",
+      g, around, opened, lo.total_fracture_volume(), plain.total_fracture_volume());
+  EXPECT_GE(around, 4);
+  EXPECT_GE(opened, 4);
+}
+
 // (e4) Voids kept open within a time step (flow.voids_stay_open). The wet crack of (e3)
 // opens its voids and flags them; when the crack closes again (u = 0) the flagged voids
 // stay open at the residual aperture (no opening of their own), while without the flags
