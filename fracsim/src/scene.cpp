@@ -229,7 +229,7 @@ const common::Schema& scene_schema() {
               "cracks through voids that broken bonds do not join to their perforation, so "
               "per-cluster fracture measures can miss them (docs/benchmarks.md). false: each "
               "iteration opens exactly the voids whose pair separates.");
-    s.quantity("flow.loose_grain_aperture", kLength, "10 mm",
+    s.quantity("flow.loose_grain_aperture", kLength, "1 mm",
                "Least hydraulic aperture of the throats around a particle broken loose (no "
                "intact path to held rock, so it takes no fluid force): they belong to the "
                "crack and conduct at least as a fracture this wide, so the fluid flows past "
