@@ -402,3 +402,24 @@ TEST(Injection, StagnantQuasiNewtonRestartsStaySound) {
   for (double v : on.pore_pressure) ASSERT_TRUE(std::isfinite(v));
   EXPECT_LE(on.coupling_unconverged, off.coupling_unconverged + 2);
 }
+
+// Pressure pockets (eighteenth session): on cases/ch3/test/two_laterals_offset_100ft.yaml the
+// pores among discs broken loose and the flat triangles of the flow lattice's hull were
+// squeezed to 1.5-4 GPa (largest final pore pressure 3 989 MPa before the fixes; with them,
+// 79 MPa at 10 mm, 81.6 at the 1 mm default, 92 MPa with flow.loose_grain_aperture at 0). The
+// run ends finite and conserving, and no pore ends above 300 MPa, twice the largest wellbore
+// pressure the scene needs to grow its fractures (145 MPa).
+TEST(Injection, LooseGrainsAndWallsHoldNoPressurePocket) {
+  const std::string file = FRACPIPE_SOURCE_DIR "/cases/ch3/test/two_laterals_offset_100ft.yaml";
+  const RunResult r = run_quiet(common::read_file(file), file);
+  EXPECT_NEAR(r.end_time, 180.0, 1e-9);
+  EXPECT_LE(r.max_mass_balance_error, 1e-8);
+  double pmax = 0;
+  for (double v : r.pore_pressure) {
+    ASSERT_TRUE(std::isfinite(v));
+    pmax = std::max(pmax, v);
+  }
+  std::printf("largest final pore pressure %.4g MPa, %ld particles loose\n", pmax / 1e6,
+              r.loose_particles);
+  EXPECT_LT(pmax, 300e6);
+}
